@@ -1,0 +1,141 @@
+"""Partial cooling rates in the Maxwellian approximation, Eq. (1.29.2), and their pieces.
+
+Reduced rates zeta_i* = zeta_i^(0)/nu with nu = n sigma12^(d-1) sqrt(2T/mbar). The temperature
+ratios gamma1 = T1/T and gamma2 = T2/T are *independent* arguments here (the HSS constraint
+x1 gamma1 + x2 gamma2 = 1 is imposed by the callers), so that partial derivatives can be taken.
+
+Writing S = 1/theta_i + 1/theta_j = gamma_i/M_i + gamma_j/M_j and U = 1 + theta_ij = theta_i S
+(M_i = m_i/mbar, theta_i = M_i/gamma_i), each (i, j) term of Eq. (1.29.2) is
+x_j (sigma_ij/sigma12)^(d-1) mu_ji F_ij with
+
+    F_ij / (4 cd) = (1+a) S^(1/2) [1 - mu_ji (1+a) U / 2]
+                    - sqrt(pi) Delta* [2 mu_ji Delta* theta_i S^(1/2)/sqrt(pi) - 1 + mu_ji (1+a) U],
+
+cd = pi^((d-1)/2)/(d Gamma(d/2)), a = alpha_ij. This is the printed formula, rearranged.
+"""
+from __future__ import annotations
+
+from . import _backend as B
+
+__all__ = [
+    "pair_term", "pair_coefficients", "cooling_rate_coefficients", "partial_cooling_rates", "total_cooling_rate",
+    "zeta0_mono", "delta_star_mono", "species_pairs",
+]
+
+
+def pair_coefficients(gi, gj, Mi, Mj, mu_ji, alpha, cd):
+    """F_ij of Eq. (1.29.2) as a quadratic in Delta*: (c0, c1, c2) with F = c0 + c1 D + c2 D^2."""
+    sqpi = B.sqrt(B.pi(gi))
+    S = gi / Mi + gj / Mj
+    rS = B.sqrt(S)
+    th = Mi / gi
+    U = th * S
+    a1 = 1 + alpha
+    k = 4 * cd
+    return (k * a1 * rS * (1 - 0.5 * mu_ji * a1 * U), k * sqpi * (1 - mu_ji * a1 * U),
+            -k * 2 * mu_ji * th * rS)
+
+
+def cooling_rate_coefficients(mix, gamma1, gamma2):
+    """zeta_1*, zeta_2* of Eq. (1.29.2) as quadratics in Delta*: ((a0, a1, a2), (b0, b1, b2))."""
+    cd = mix.cd
+    g = {1: gamma1, 2: gamma2}
+    pairs = species_pairs(mix)
+    out = []
+    for i in (1, 2):
+        acc = [0, 0, 0]
+        for j in (1, 2):
+            xj, s, mu_ji, a, Mi, Mj = pairs[(i, j)]
+            w = xj * s * mu_ji
+            c = pair_coefficients(g[i], g[j], Mi, Mj, mu_ji, a, cd)
+            acc = [acc[q] + w * c[q] for q in range(3)]
+        out.append(tuple(acc))
+    return out[0], out[1]
+
+
+def pair_term(gi, gj, Mi, Mj, mu_ji, alpha, delta, cd, derivatives=False):
+    """F_ij of Eq. (1.29.2) (see module docstring) and, optionally, its partial derivatives.
+
+    Returns F, or (F, dF/dgamma_i, dF/dgamma_j, dF/dDelta*) when ``derivatives`` is true; the
+    partials treat gamma_i and gamma_j as independent (for i = j the caller adds both).
+    """
+    sqpi = B.sqrt(B.pi(delta if B.is_mp(delta) else gi))
+    S = gi / Mi + gj / Mj
+    rS = B.sqrt(S)
+    th = Mi / gi
+    U = th * S                      # = 1 + theta_ij
+    a1 = 1 + alpha
+    F = (a1 * rS * (1 - 0.5 * mu_ji * a1 * U)
+         - 2 * mu_ji * delta**2 * th * rS
+         + sqpi * delta * (1 - mu_ji * a1 * U))
+    F = 4 * cd * F
+    if not derivatives:
+        return F
+    # partials of the building blocks
+    dS_i, dS_j = 1 / Mi, 1 / Mj
+    drS_i, drS_j = 0.5 * dS_i / rS, 0.5 * dS_j / rS
+    dth_i = -Mi / gi**2
+    dU_i = -Mi * gj / (Mj * gi**2)
+    dU_j = Mi / (Mj * gi)
+
+    def dF(drS, dth, dU):
+        return 4 * cd * (a1 * drS * (1 - 0.5 * mu_ji * a1 * U)
+                         - a1 * rS * 0.5 * mu_ji * a1 * dU
+                         - 2 * mu_ji * delta**2 * (dth * rS + th * drS)
+                         - sqpi * delta * mu_ji * a1 * dU)
+
+    F_gi = dF(drS_i, dth_i, dU_i)
+    F_gj = dF(drS_j, 0.0, dU_j)
+    F_D = 4 * cd * (-4 * mu_ji * delta * th * rS + sqpi * (1 - mu_ji * a1 * U))
+    return F, F_gi, F_gj, F_D
+
+
+def species_pairs(mix):
+    """The four (i, j) pair constants of Eq. (1.29.2): (x_j, (sigma_ij/sigma12)^(d-1), mu_ji,
+    alpha_ij, M_i, M_j) keyed by (i, j), i, j in {1, 2}. Also used by the derivatives module."""
+    p = mix.dim - 1
+    return {
+        (1, 1): (mix.x1, mix.s11**p, 0.5, mix.alpha11, mix.M1, mix.M1),
+        (1, 2): (mix.x2, 1.0, mix.mu21, mix.alpha12, mix.M1, mix.M2),
+        (2, 1): (mix.x1, 1.0, mix.mu12, mix.alpha12, mix.M2, mix.M1),
+        (2, 2): (mix.x2, mix.s22**p, 0.5, mix.alpha22, mix.M2, mix.M2),
+    }
+
+
+def partial_cooling_rates(mix, gamma1, gamma2, delta_star):
+    """Reduced partial cooling rates (zeta_1*, zeta_2*), Eq. (1.29.2), Maxwellian estimate.
+
+    gamma1 = T1/T, gamma2 = T2/T (independent), delta_star = Delta/sqrt(2T/mbar).
+    """
+    cd = mix.cd
+    g = {1: gamma1, 2: gamma2}
+    out = []
+    pairs = species_pairs(mix)
+    for i in (1, 2):
+        z = 0
+        for j in (1, 2):
+            xj, s, mu_ji, a, Mi, Mj = pairs[(i, j)]
+            z = z + xj * s * mu_ji * pair_term(g[i], g[j], Mi, Mj, mu_ji, a, delta_star, cd)
+        out.append(z)
+    return out[0], out[1]
+
+
+def total_cooling_rate(mix, gamma1, gamma2, delta_star):
+    """zeta0* = x1 gamma1 zeta1* + x2 gamma2 zeta2* (text after Eq. (a4)); with the HSS
+    constraint this equals zeta2* + x1 gamma1 (zeta1* - zeta2*)."""
+    z1, z2 = partial_cooling_rates(mix, gamma1, gamma2, delta_star)
+    return mix.x1 * gamma1 * z1 + mix.x2 * gamma2 * z2
+
+
+def zeta0_mono(alpha, delta_star, dim=2):
+    """Monocomponent reduced cooling rate, Eq. (n2):
+    zeta0* = sqrt(2) cd (1 - alpha^2 - 2 Delta*^2 - sqrt(2 pi) alpha Delta*)."""
+    cd = B.cd(dim, like=delta_star)
+    pi = B.pi(delta_star)
+    return B.sqrt(B.num(2, delta_star)) * cd * (1 - alpha**2 - 2 * delta_star**2 - B.sqrt(2 * pi) * alpha * delta_star)
+
+
+def delta_star_mono(alpha):
+    """Positive zero of Eq. (n2): Delta* = [-sqrt(2 pi) alpha + sqrt(2 pi alpha^2 + 8 (1-alpha^2))]/4."""
+    pi = B.pi(alpha)
+    return (-B.sqrt(2 * pi) * alpha + B.sqrt(2 * pi * alpha**2 + 8 * (1 - alpha**2))) / 4

@@ -1,0 +1,1 @@
+"""High-precision (mpmath) checks: independent evaluations at 30+ digits."""

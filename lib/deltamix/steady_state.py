@@ -1,0 +1,157 @@
+"""Homogeneous steady state (HSS): zeta_1* = zeta_2* = 0, Eq. (n1), with Eq. (1.29.2).
+
+Unknowns: Delta* and the temperature ratio T1/T2 (gamma1 = T1/T, gamma2 = T2/T with
+x1 gamma1 + x2 gamma2 = 1). Method (float path, vectorised): for a trial temperature ratio
+t = T1/T2, zeta0* = x1 gamma1 zeta1* + x2 gamma2 zeta2* is a quadratic in Delta* whose
+non-negative root Delta0*(t) is explicit; the HSS is the zero of G(ln t) = zeta1*(t, Delta0*(t)),
+since zeta0* = 0 and zeta1* = 0 imply zeta2* = 0. The zero is bracketed by a scan in ln t and
+refined by the Illinois (modified regula falsi) method on all points at once.
+The mpmath path (``precision="mp"``) re-solves (n1) with ``mpmath.findroot`` in (gamma1, Delta*).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import _backend as B
+from .cooling import cooling_rate_coefficients, partial_cooling_rates
+from .parameters import Mixture
+
+__all__ = ["SteadyState", "HSSNotFound", "solve_hss", "gammas_from_ratio", "delta0_of_ratio"]
+
+LN_T_BRACKET = (-30.0, 30.0)   # scan range of ln(T1/T2)
+_SCAN_POINTS = 13
+
+
+class HSSNotFound(RuntimeError):
+    """No steady state (or no convergence) for some mixtures; ``failed`` lists their indices."""
+
+    def __init__(self, msg, failed=()):
+        super().__init__(msg)
+        self.failed = failed
+
+
+@dataclass(frozen=True)
+class SteadyState:
+    """Reduced HSS of Eq. (n1). Arrays broadcast like the mixture (mpf scalars on the mp path)."""
+
+    delta_star: object
+    gamma1: object
+    gamma2: object
+
+    @property
+    def T1_over_T2(self):
+        return self.gamma1 / self.gamma2
+
+    @property
+    def T_star(self):
+        """T* = 2T/(mbar Delta^2) = 1/Delta*^2."""
+        return 1 / self.delta_star**2
+
+
+def gammas_from_ratio(mix, t):
+    """gamma1, gamma2 from t = T1/T2 and x1 gamma1 + x2 gamma2 = 1."""
+    den = mix.x1 * t + mix.x2
+    return t / den, 1 / den
+
+
+def delta0_of_ratio(mix, gamma1, gamma2):
+    """Non-negative zero in Delta* of zeta0*(gamma1, gamma2, Delta*), a quadratic in Delta*."""
+    return _delta0(mix, gamma1, gamma2, *cooling_rate_coefficients(mix, gamma1, gamma2))
+
+
+def _delta0(mix, gamma1, gamma2, z1, z2):
+    w1, w2 = mix.x1 * gamma1, mix.x2 * gamma2
+    c0 = w1 * z1[0] + w2 * z2[0]
+    c1 = w1 * z1[1] + w2 * z2[1]
+    a = -(w1 * z1[2] + w2 * z2[2])        # > 0: the Delta*^2 term always heats
+    disc = np.sqrt(np.maximum(c1 * c1 + 4 * a * c0, 0.0))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        root = np.where(c1 > 0, (c1 + disc) / (2 * a), 2 * c0 / (disc - c1))
+    return np.where(np.isfinite(root), np.maximum(root, 0.0), 0.0)
+
+
+def _subset(m, idx):
+    return Mixture(m.mass_ratio[idx], m.diameter_ratio[idx], m.x1[idx], m.alpha11[idx],
+                   m.alpha22[idx], m.alpha12[idx], dim=m.dim)
+
+
+def _G(mix, u):
+    t = np.exp(u)
+    g1, g2 = gammas_from_ratio(mix, t)
+    z1, z2 = cooling_rate_coefficients(mix, g1, g2)
+    D = _delta0(mix, g1, g2, z1, z2)
+    return z1[0] + D * (z1[1] + D * z1[2]), g1, g2, D
+
+
+def solve_hss(mix: Mixture, precision="float", dps=40, errors="raise", tol=1e-15, maxiter=200):
+    """Solve the HSS conditions zeta_1* = zeta_2* = 0, Eq. (n1), with Eq. (1.29.2).
+
+    precision: "float" (vectorised numpy) or "mp" (mpmath at ``dps`` digits, scalar mixtures).
+    errors: "raise" -> HSSNotFound naming the failed points; "mask" -> failed points are NaN.
+    """
+    if precision == "mp":
+        from .hp.hss_mp import solve_hss_mp
+        return solve_hss_mp(mix, dps=dps)
+    if precision != "float":
+        raise ValueError(f"precision must be 'float' or 'mp'; got {precision!r}")
+    if mix.is_mp:
+        raise ValueError("solve_hss(precision='float') got an mpmath mixture; use precision='mp'")
+    shape = mix.shape
+    m = Mixture(*(np.atleast_1d(getattr(mix, f)).ravel() for f in
+                  ("mass_ratio", "diameter_ratio", "x1", "alpha11", "alpha22", "alpha12")), dim=mix.dim)
+    n = m.x1.size
+    # 1. scan ln t for sign changes of G (G -> + when species 1 is much hotter)
+    us = np.linspace(*LN_T_BRACKET, _SCAN_POINTS)
+    G = np.stack([_G(m, np.full(n, u))[0] for u in us])          # (_SCAN_POINTS, n)
+    s = np.sign(G)
+    change = (s[:-1] < 0) & (s[1:] > 0)
+    exact = s == 0
+    nchange = change.sum(axis=0) + ((s[:-1] > 0) & (s[1:] < 0)).sum(axis=0)
+    has = change.any(axis=0)
+    k = np.argmax(change, axis=0)
+    lo = us[k].copy(); hi = us[k + 1].copy()
+    Glo = G[k, np.arange(n)]; Ghi = G[k + 1, np.arange(n)]
+    # 2. Illinois iterations, vectorised over the points not yet converged
+    u = lo.copy()
+    side = np.zeros(n)
+    active = np.flatnonzero(has)
+    for _ in range(maxiter):
+        if active.size == 0:
+            break
+        ma = _subset(m, active)
+        a_lo, a_hi, a_Glo, a_Ghi = lo[active], hi[active], Glo[active], Ghi[active]
+        ua = (a_lo * a_Ghi - a_hi * a_Glo) / (a_Ghi - a_Glo)
+        Gu = _G(ma, ua)[0]
+        left = Gu < 0
+        sa = side[active]
+        lo[active] = np.where(left, ua, a_lo)
+        Glo[active] = np.where(left, Gu, np.where(sa == 1, 0.5 * a_Glo, a_Glo))
+        hi[active] = np.where(left, a_hi, ua)
+        Ghi[active] = np.where(left, np.where(sa == -1, 0.5 * a_Ghi, a_Ghi), Gu)
+        side[active] = np.where(left, -1, 1)
+        u[active] = ua
+        done = (np.abs(hi[active] - lo[active]) <= tol * (1 + np.abs(ua))) | (Gu == 0)
+        active = active[~done]
+    converged = np.ones(n, bool)
+    converged[active] = False
+    Gu, g1, g2, D = _G(m, u)
+    failed = np.flatnonzero(~has | ~converged)
+    # exact zeros on the scan grid
+    if exact.any():
+        idx = np.flatnonzero(exact.any(axis=0) & ~has)
+        for i in idx:
+            u[i] = us[np.argmax(exact[:, i])]
+        Gu, g1, g2, D = _G(m, u)
+        failed = np.setdiff1d(failed, idx)
+    if failed.size:
+        msg = (f"no homogeneous steady state found (or no convergence) for {failed.size} of {n} "
+               f"mixtures, first indices {failed[:10].tolist()}: zeta1* = zeta2* = 0 has no root with "
+               f"ln(T1/T2) in {LN_T_BRACKET}")
+        if errors == "raise":
+            raise HSSNotFound(msg, failed=np.unravel_index(failed, shape) if shape else failed)
+        g1 = g1.astype(float); g2 = g2.astype(float); D = D.astype(float)
+        g1[failed] = g2[failed] = D[failed] = np.nan
+    rs = lambda a: a.reshape(shape) if shape else a.reshape(()).item() * 1.0
+    return SteadyState(delta_star=rs(D), gamma1=rs(g1), gamma2=rs(g2))

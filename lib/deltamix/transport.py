@@ -1,0 +1,78 @@
+"""All reduced Navier-Stokes coefficients of the HSS in one call (Appendix A).
+
+``coefficients(mix)`` solves the HSS (Eq. n1), takes the normal-solution derivatives
+(a11-a16, 2.9, 2.10), and evaluates D*, D_p*, D_T* (a1-a4), eta* (a5), the heat-flux
+coefficients (a6) and zeta_U (a7-a10). Each piece lives in its own module; this one only
+chains them.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, fields
+
+import numpy as np
+
+from . import diffusion
+from .derivatives import normal_solution
+from .steady_state import SteadyState, solve_hss
+
+__all__ = ["Coefficients", "coefficients", "JSON_KEYS"]
+
+JSON_KEYS = ("T1_over_T2", "gamma1", "gamma2", "Delta_star", "T_star", "dgamma1_dDelta",
+             "dgamma1_dx1", "A", "B", "nu_D", "D", "D_p", "D_T", "eta", "D_pp", "L", "lambda",
+             "zeta_U")
+
+
+@dataclass(frozen=True)
+class Coefficients:
+    """Reduced HSS quantities; field ``lam`` is lambda* (the JSON key is "lambda")."""
+
+    T1_over_T2: object
+    gamma1: object
+    gamma2: object
+    Delta_star: object
+    T_star: object
+    dgamma1_dDelta: object
+    dgamma1_dx1: object
+    A: object
+    B: object
+    nu_D: object
+    D: object
+    D_p: object
+    D_T: object
+    eta: object
+    D_pp: object
+    L: object
+    lam: object
+    zeta_U: object
+
+    def as_dict(self):
+        out = {}
+        for f in fields(self):
+            v = getattr(self, f.name)
+            key = "lambda" if f.name == "lam" else f.name
+            out[key] = float(v) if np.ndim(v) == 0 else np.asarray(v, dtype=float).tolist()
+        return out
+
+
+def coefficients(mix, hss: SteadyState | None = None, root="printed", zeta_U_variant="derived",
+                 precision="float", dps=40) -> Coefficients:
+    """Every reduced HSS coefficient for the mixture(s) ``mix`` (float or mp path)."""
+    from .viscosity import shear_viscosity
+    from .cooling_first_order import zeta_U as zeta_U_fn
+    if hss is None:
+        hss = solve_hss(mix, precision=precision, dps=dps)
+        if precision == "mp" and not mix.is_mp:
+            import mpmath
+            with mpmath.workdps(dps):
+                mix = mix.to_mp()
+    g1, g2, Ds = hss.gamma1, hss.gamma2, hss.delta_star
+    ns = normal_solution(mix, hss, root=root)
+    nuD = diffusion.nu_D(mix, g1, g2, Ds)
+    Dp = diffusion.D_p(mix, g1, nuD)
+    DT = diffusion.D_T(mix, Ds, ns.dgamma1_ddelta, ns.dzeta0_ddelta, Dp, nuD)
+    Dst = diffusion.D(mix, g1, ns.dgamma1_dx1, ns.dzeta0_dx1, Dp, DT, nuD)
+    Dpp, L, lam = diffusion.heat_flux_coefficients(mix, g1, g2, Dst, Dp, DT)
+    eta = shear_viscosity(mix, g1, g2, Ds)
+    zU = zeta_U_fn(mix, g1, g2, Ds, ns.dgamma1_ddelta, variant=zeta_U_variant)
+    return Coefficients(hss.T1_over_T2, g1, g2, Ds, hss.T_star, ns.dgamma1_ddelta, ns.dgamma1_dx1,
+                        ns.A, ns.B, nuD, Dst, Dp, DT, eta, Dpp, L, lam, zU)
