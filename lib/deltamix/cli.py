@@ -1,0 +1,87 @@
+"""Command line: ``python -m deltamix point --mass-ratio 4 --diameter-ratio 2 --x1 0.5 --alpha 0.5``.
+
+Prints one JSON object with the reduced HSS quantities and coefficients (keys in
+``deltamix.transport.JSON_KEYS`` plus "Lambda"), and with ``--k`` the hydrodynamic modes.
+Bad input exits with status 2 and a one-line message naming the parameter and its range;
+no steady state exits with status 3.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+__all__ = ["main"]
+
+
+def _k_list(text):
+    try:
+        ks = [float(t) for t in text.split(",") if t.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--k must be a comma-separated list of numbers >= 0; got {text!r}")
+    if not ks or any(not (k >= 0) or k == float("inf") for k in ks):
+        raise argparse.ArgumentTypeError(f"--k must be a comma-separated list of finite numbers >= 0; got {text!r}")
+    return ks
+
+
+def _parser():
+    p = argparse.ArgumentParser(prog="python -m deltamix", description=__doc__.split("\n")[0])
+    sub = p.add_subparsers(dest="command", required=True)
+    q = sub.add_parser("point", help="all reduced quantities for one mixture, as JSON")
+    q.add_argument("--mass-ratio", type=float, required=True, help="m1/m2 > 0")
+    q.add_argument("--diameter-ratio", type=float, required=True, help="sigma1/sigma2 > 0")
+    q.add_argument("--x1", type=float, required=True, help="mole fraction of species 1, in (0, 1)")
+    q.add_argument("--alpha", type=float, help="common coefficient of restitution, in (0, 1]")
+    q.add_argument("--alpha11", type=float)
+    q.add_argument("--alpha22", type=float)
+    q.add_argument("--alpha12", type=float)
+    q.add_argument("--dim", type=int, default=2, help="dimension d >= 2 (default 2)")
+    q.add_argument("--gstar", type=float, default=0.0, help="reduced gravity g* (finite; < 0 for a hot bottom plate)")
+    q.add_argument("--k", type=_k_list, help="comma-separated reduced wave numbers")
+    q.add_argument("--precision", choices=("float", "mp"), default="float")
+    q.add_argument("--dps", type=int, default=40, help="mpmath digits for --precision mp")
+    q.add_argument("--variant", choices=("derived", "printed"), default="derived",
+                   help="stability matrices: derived (default) or as printed in Eqs. (2.6)-(2.8)")
+    return p
+
+
+def _fail(code, msg):
+    print(f"error: {msg}", file=sys.stderr)
+    return code
+
+
+def main(argv=None):
+    args = _parser().parse_args(argv)
+    from .parameters import Mixture, ParameterError
+    from .steady_state import HSSNotFound
+    alphas = {}
+    for k in ("alpha11", "alpha22", "alpha12"):
+        v = getattr(args, k)
+        alphas[k] = v if v is not None else args.alpha
+        if alphas[k] is None:
+            return _fail(2, f"{k}: give --alpha or --{k} (a number in (0, 1])")
+    try:
+        mix = Mixture(args.mass_ratio, args.diameter_ratio, args.x1, alphas["alpha11"],
+                      alphas["alpha22"], alphas["alpha12"], dim=args.dim)
+        from .transport import coefficients
+        from .segregation import thermal_diffusion_factor
+        c = coefficients(mix, precision=args.precision, dps=args.dps)
+        out = c.as_dict()
+        out["Lambda"] = float(thermal_diffusion_factor(mix if args.precision == "float" else mix,
+                                                       args.gstar, coeffs=c))
+        if args.k is not None:
+            from .stability import modes_for_mixture
+            import numpy as np
+            fl = {k: float(v) for k, v in out.items()}
+            modes = modes_for_mixture(mix, np.asarray(args.k), variant=args.variant)
+            out["modes"] = [
+                {"k": k, "longitudinal": [[float(np.real(s)), float(np.imag(s))] for s in row],
+                 "transverse": float(t)}
+                for k, row, t in zip(args.k, modes.longitudinal, modes.transverse)]
+    except ParameterError as exc:
+        return _fail(2, str(exc))
+    except HSSNotFound as exc:
+        return _fail(3, str(exc))
+    json.dump(out, sys.stdout, indent=1)
+    sys.stdout.write("\n")
+    return 0

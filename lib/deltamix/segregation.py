@@ -1,0 +1,144 @@
+"""Thermal-diffusion segregation: the thermal diffusion factor Lambda, Eq. (3.4), and the
+marginal segregation curves Lambda = 0 in any two-parameter plane.
+
+Lambda = (D_T* - g* D_p*) / (x1 x2 D*), g* = rho g/(n dT/dz). With the hot plate at the bottom
+and gravity pointing down, g* < 0 (physics notes): the paper's |g*| = 2 means g* = -2.
+Since D* > 0, sign(Lambda) = sign(D_T* - g* D_p*): sign(D_T*) at g* = 0 and sign(D_p*) for
+|g*| -> infinity, where Lambda/|g*| -> D_p*/(x1 x2 D*).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .parameters import Mixture, ParameterError
+from .transport import coefficients
+
+__all__ = ["thermal_diffusion_factor", "segregation_indicator", "mixture_grid",
+           "MarginalCurves", "marginal_curves"]
+
+
+def _check_gstar(gstar, allow_inf):
+    g = np.asarray(gstar, dtype=float)
+    if np.any(np.isnan(g)) or (not allow_inf and np.any(~np.isfinite(g))):
+        rng = "a real number or -inf/+inf" if allow_inf else "a finite real number"
+        raise ParameterError(f"gstar (reduced gravity g*) must be {rng}; got {gstar!r}")
+    return g
+
+
+def thermal_diffusion_factor(mix, gstar=0.0, coeffs=None):
+    """Lambda of Eq. (3.4) for a finite reduced gravity g* (g* < 0: hot plate at the bottom)."""
+    g = _check_gstar(gstar, allow_inf=False)
+    c = coeffs if coeffs is not None else coefficients(mix)
+    return (c.D_T - g * c.D_p) / (mix.x1 * mix.x2 * c.D)
+
+
+def segregation_indicator(mix, gstar=0.0, coeffs=None):
+    """A quantity with the sign of Lambda that stays finite in the limit |g*| -> infinity:
+    Lambda itself for finite g*, and lim Lambda/|g*| = -sign(g*) D_p*/(x1 x2 D*) for g* = +-inf."""
+    g = _check_gstar(gstar, allow_inf=True)
+    c = coeffs if coeffs is not None else coefficients(mix)
+    if np.all(np.isinf(g)):
+        return -np.sign(g) * c.D_p / (mix.x1 * mix.x2 * c.D)
+    if np.any(np.isinf(g)):
+        raise ParameterError("gstar: mix finite and infinite values in separate calls")
+    return thermal_diffusion_factor(mix, g, coeffs=c)
+
+
+_NAMES = ("mass_ratio", "diameter_ratio", "x1", "alpha", "alpha11", "alpha22", "alpha12")
+
+
+def mixture_grid(values: dict, dim=2, alpha12_rule=None) -> Mixture:
+    """Mixture(s) from named values (arrays broadcast). Names: mass_ratio, diameter_ratio, x1,
+    alpha (all alpha_ij), alpha11, alpha22, alpha12. ``alpha12_rule="mean"`` sets
+    alpha12 = (alpha11 + alpha22)/2 (Figs. 1(c), 3)."""
+    unknown = set(values) - set(_NAMES)
+    if unknown:
+        raise ParameterError(f"unknown mixture parameter name(s) {sorted(unknown)}; allowed {_NAMES}")
+    v = dict(values)
+    if "alpha" in v:
+        a = v.pop("alpha")
+        for k in ("alpha11", "alpha22", "alpha12"):
+            v.setdefault(k, a)
+    if alpha12_rule == "mean":
+        v["alpha12"] = 0.5 * (np.asarray(v["alpha11"]) + np.asarray(v["alpha22"]))
+    elif alpha12_rule is not None:
+        raise ParameterError(f"alpha12_rule must be None or 'mean'; got {alpha12_rule!r}")
+    missing = {"mass_ratio", "diameter_ratio", "x1", "alpha11", "alpha22", "alpha12"} - set(v)
+    if missing:
+        raise ParameterError(f"missing mixture parameter(s) {sorted(missing)}")
+    return Mixture(v["mass_ratio"], v["diameter_ratio"], v["x1"], v["alpha11"], v["alpha22"],
+                   v["alpha12"], dim=dim)
+
+
+@dataclass(frozen=True)
+class MarginalCurves:
+    """Result of ``marginal_curves``: the grid, the sign-carrying indicator on it, and every
+    branch of Lambda = 0 as an (n, 2) array of (x, y) points (refined by root finding)."""
+
+    x_name: str
+    y_name: str
+    x: np.ndarray
+    y: np.ndarray
+    indicator: np.ndarray     # shape (len(y), len(x)); NaN where no HSS
+    curves: list
+
+
+def _indicator_at(x_name, xv, y_name, yv, fixed, gstar, dim, alpha12_rule):
+    vals = dict(fixed)
+    vals[x_name] = xv
+    vals[y_name] = yv
+    mix = mixture_grid(vals, dim=dim, alpha12_rule=alpha12_rule)
+    from .steady_state import solve_hss
+    hss = solve_hss(mix, errors="mask")
+    return segregation_indicator(mix, gstar, coeffs=coefficients(mix, hss=hss))
+
+
+def marginal_curves(x_name, x_values, y_name, y_values, fixed, gstar, dim=2, alpha12_rule=None,
+                    log_x=False, log_y=False, refine=True, xtol=1e-12):
+    """All branches of the marginal segregation curve Lambda = 0 in the (x, y) plane.
+
+    The sign-carrying indicator (``segregation_indicator``) is evaluated on the grid (one
+    vectorised call); contourpy traces every zero-level line (all branches, closed or open);
+    each vertex is then refined by a bracketed 1-D root search (brentq) along the grid
+    direction in which its cell changes sign.
+    """
+    import contourpy
+    from scipy.optimize import brentq
+    x = np.asarray(x_values, float)
+    y = np.asarray(y_values, float)
+    if x.ndim != 1 or y.ndim != 1 or x.size < 2 or y.size < 2:
+        raise ParameterError("x_values and y_values must be 1-D arrays with at least 2 points")
+    X, Y = np.meshgrid(x, y)
+    Z = np.asarray(_indicator_at(x_name, X, y_name, Y, fixed, gstar, dim, alpha12_rule), float)
+    tx = np.log(x) if log_x else x
+    ty = np.log(y) if log_y else y
+    gen = contourpy.contour_generator(tx, ty, np.ma.masked_invalid(Z), line_type="Separate")
+    lines = gen.lines(0.0)
+    f = lambda xv, yv: float(np.asarray(_indicator_at(x_name, xv, y_name, yv, fixed, gstar, dim,
+                                                      alpha12_rule)))
+    curves = []
+    for ln in lines:
+        pts = np.array(ln, float)
+        px = np.exp(pts[:, 0]) if log_x else pts[:, 0].copy()
+        py = np.exp(pts[:, 1]) if log_y else pts[:, 1].copy()
+        if refine:
+            for k in range(len(px)):
+                # bracket along y within the enclosing cell, else along x
+                iy = np.clip(np.searchsorted(y, py[k]) - 1, 0, y.size - 2)
+                ix = np.clip(np.searchsorted(x, px[k]) - 1, 0, x.size - 2)
+                ya, yb = y[iy], y[iy + 1]
+                xa, xb = x[ix], x[ix + 1]
+                try:
+                    fa, fb = f(px[k], ya), f(px[k], yb)
+                    if np.isfinite(fa) and np.isfinite(fb) and fa * fb < 0:
+                        py[k] = brentq(lambda t: f(px[k], t), ya, yb, xtol=xtol * max(1.0, abs(yb)))
+                        continue
+                    fa, fb = f(xa, py[k]), f(xb, py[k])
+                    if np.isfinite(fa) and np.isfinite(fb) and fa * fb < 0:
+                        px[k] = brentq(lambda t: f(t, py[k]), xa, xb, xtol=xtol * max(1.0, abs(xb)))
+                except Exception:   # keep the interpolated vertex if no HSS near it
+                    pass
+        curves.append(np.column_stack([px, py]))
+    return MarginalCurves(x_name, y_name, x, y, Z, curves)
