@@ -15,8 +15,18 @@ import numpy as np
 from . import _backend as B
 from .cooling import pair_term, species_pairs
 
-__all__ = ["CoolingPartials", "cooling_rate_partials", "NormalSolution", "normal_solution",
+__all__ = ["NoNormalSolution", "CoolingPartials", "cooling_rate_partials", "NormalSolution", "normal_solution",
            "dgamma1_ddelta_roots"]
+
+
+class NoNormalSolution(ArithmeticError):
+    """Eq. (a11) has no real root: Y^2 - 4XZ < 0, the HSS is a focus of the homogeneous
+    relaxation (complex eigenvalues) and no real slope d gamma1/d Delta* exists.
+    ``failed`` lists the flat indices of the affected mixtures."""
+
+    def __init__(self, msg, failed=()):
+        super().__init__(msg)
+        self.failed = failed
 
 
 @dataclass(frozen=True)
@@ -56,13 +66,14 @@ def cooling_rate_partials(mix, gamma1, gamma2, delta_star) -> CoolingPartials:
     return CoolingPartials(zeta=tuple(z), d_delta=tuple(zD), d_gamma1=d_g1, d_x1=d_x1)
 
 
-def dgamma1_ddelta_roots(mix, gamma1, gamma2, delta_star, partials=None):
+def dgamma1_ddelta_roots(mix, gamma1, gamma2, delta_star, partials=None, errors="raise"):
     """Both roots of the quadratic X g^2 + Y g + Z = 0 for g = d gamma1/d Delta*, Eq. (a11).
 
     X = N Delta*, Y = M Delta* - 2 N gamma1 + gamma1 (d zeta1*/d gamma1),
     Z = gamma1 (d zeta1*/d Delta*)_gamma1 - 2 M gamma1, Eqs. (a11.1), (A), (B).
     Returns (printed, other, M, N): ``printed`` is the paper's root (sqrt(Y^2-4XZ) - Y)/(2X),
-    computed in a cancellation-free form.
+    computed in a cancellation-free form. errors="mask" gives NaN where Y^2 - 4XZ < 0 instead
+    of raising NoNormalSolution.
     """
     p = partials or cooling_rate_partials(mix, gamma1, gamma2, delta_star)
     x1, x2 = mix.x1, mix.x2
@@ -74,14 +85,20 @@ def dgamma1_ddelta_roots(mix, gamma1, gamma2, delta_star, partials=None):
     disc = Y * Y - 4 * X * Z
     if B.is_mp(disc):
         if disc < 0:
-            raise ArithmeticError("Eq. (a11): Y^2 - 4XZ < 0, no real slope of the normal solution")
+            raise NoNormalSolution("Eq. (a11): Y^2 - 4XZ < 0, no real slope of the normal solution")
         r = B.sqrt(disc)
         printed = (r - Y) / (2 * X) if Y <= 0 else -2 * Z / (Y + r)
         other = (-r - Y) / (2 * X) if X != 0 else None
         return printed, other, M, N
-    if np.any(np.asarray(disc) < 0):
-        raise ArithmeticError("Eq. (a11): Y^2 - 4XZ < 0 (no real slope of the normal solution) at "
-                              f"{np.flatnonzero(np.atleast_1d(disc) < 0)[:10].tolist()}")
+    neg = np.atleast_1d(np.asarray(disc) < 0)
+    if np.any(neg):
+        bad = np.flatnonzero(neg)
+        if errors == "raise":
+            raise NoNormalSolution(
+                f"Eq. (a11): Y^2 - 4XZ < 0 (the HSS is a focus of the homogeneous relaxation; no real "
+                f"slope d gamma1/d Delta*) for {bad.size} mixture(s), flat indices {bad[:10].tolist()}",
+                failed=bad)
+        disc = np.where(np.asarray(disc) < 0, np.nan, disc)
     r = np.sqrt(disc)
     with np.errstate(divide="ignore", invalid="ignore"):
         # (r - Y)/(2X) written without cancellation; for X -> 0 it tends to -Z/Y (Y > 0)
@@ -105,16 +122,17 @@ class NormalSolution:
     partials: CoolingPartials
 
 
-def normal_solution(mix, hss, root="printed") -> NormalSolution:
+def normal_solution(mix, hss, root="printed", errors="raise") -> NormalSolution:
     """d gamma1/d Delta* (a11), d gamma1/d x1 (a16), totals (a14, a15), A (2.9) and B (2.10).
 
     root: "printed" uses the root printed in Eq. (a11), "slow" the root whose eigenvalue
     Delta*(M + N g) of the homogeneous relaxation is the smaller in magnitude (the slow
     manifold that unsteady homogeneous states approach); tests show where they coincide.
+    errors: "raise" (NoNormalSolution where a11 has no real root) or "mask" (NaN there).
     """
     g1, g2, D = hss.gamma1, hss.gamma2, hss.delta_star
     p = cooling_rate_partials(mix, g1, g2, D)
-    printed, other, M, N = dgamma1_ddelta_roots(mix, g1, g2, D, partials=p)
+    printed, other, M, N = dgamma1_ddelta_roots(mix, g1, g2, D, partials=p, errors=errors)
     if root == "printed":
         gp = printed
     elif root == "slow":

@@ -55,9 +55,12 @@ def _check(name, value):
         else:
             good = np.isfinite(arr) & (arr > 0) & (arr <= 1)
     if not np.all(good):
-        bad_idx = np.argwhere(~np.atleast_1d(good))[:5].tolist()
-        bad_vals = np.atleast_1d(arr)[~np.atleast_1d(good)][:5].tolist()
-        raise ParameterError(f"{_RANGES[name]}; got {bad_vals} at index {bad_idx}")
+        if arr.ndim == 0:
+            raise ParameterError(f"{_RANGES[name]}; got {float(arr)!r}")
+        bad_idx = [tuple(i) if len(i) > 1 else int(i[0]) for i in np.argwhere(~good)[:5].tolist()]
+        bad_vals = arr[~good][:5].tolist()
+        raise ParameterError(f"{_RANGES[name]}; got {bad_vals} at index {bad_idx}"
+                             f"{' (first 5 shown)' if (~good).sum() > 5 else ''}")
     return arr
 
 

@@ -55,18 +55,21 @@ class Coefficients:
 
 
 def coefficients(mix, hss: SteadyState | None = None, root="printed", zeta_U_variant="derived",
-                 precision="float", dps=40) -> Coefficients:
-    """Every reduced HSS coefficient for the mixture(s) ``mix`` (float or mp path)."""
+                 precision="float", dps=40, errors="raise") -> Coefficients:
+    """Every reduced HSS coefficient for the mixture(s) ``mix`` (float or mp path).
+
+    errors="raise": HSSNotFound / NoNormalSolution name the failing mixtures; "mask": NaN there.
+    """
     from .viscosity import shear_viscosity
     from .cooling_first_order import zeta_U as zeta_U_fn
     if hss is None:
-        hss = solve_hss(mix, precision=precision, dps=dps)
+        hss = solve_hss(mix, precision=precision, dps=dps, **({"errors": errors} if precision == "float" else {}))
         if precision == "mp" and not mix.is_mp:
             import mpmath
             with mpmath.workdps(dps):
                 mix = mix.to_mp()
     g1, g2, Ds = hss.gamma1, hss.gamma2, hss.delta_star
-    ns = normal_solution(mix, hss, root=root)
+    ns = normal_solution(mix, hss, root=root, errors=errors)
     nuD = diffusion.nu_D(mix, g1, g2, Ds)
     Dp = diffusion.D_p(mix, g1, nuD)
     DT = diffusion.D_T(mix, Ds, ns.dgamma1_ddelta, ns.dzeta0_ddelta, Dp, nuD)
