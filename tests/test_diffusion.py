@@ -56,13 +56,13 @@ def test_relabelling_keeps_D_and_flips_pressure_and_thermal_diffusion(p, dim):
 
 def test_diffusion_coefficient_is_positive_over_moderate_mixtures():
     """The paper states D* > 0 (after Eq. 3.4). True for mass and diameter ratios in [0.1, 10];
-    with alpha12 = (alpha11 + alpha22)/2. In extreme corners (e.g. m1/m2 ~ 50 with
+    with alpha12 = (alpha11 + alpha22)/2 and x1 in [0.2, 0.8]. At small x1 of a heavy species, in extreme corners (e.g. m1/m2 ~ 50 with
     sigma1/sigma2 ~ 0.03) or with alpha12 far below alpha11 and alpha22, D* < 0 does occur: see
     docs/findings.md."""
     rng = np.random.default_rng(7)
     n = 5000
     a11, a22 = rng.uniform(0.05, 1, n), rng.uniform(0.05, 1, n)
-    mix = Mixture(10 ** rng.uniform(-1, 1, n), 10 ** rng.uniform(-1, 1, n), rng.uniform(0.01, 0.99, n),
+    mix = Mixture(10 ** rng.uniform(-1, 1, n), 10 ** rng.uniform(-1, 1, n), rng.uniform(0.2, 0.8, n),
                   a11, a22, 0.5 * (a11 + a22))
     r = _diffusion(mix, errors="mask")
     ok = np.isfinite(r["D"])          # a11 has no real root at a few extreme mixtures (focus)
