@@ -1,0 +1,209 @@
+# Every output of the workflow, as data. One entry per notebook:
+#   notebook:  the parameterised notebook (first code cell tagged `parameters`)
+#   outputs:   files the notebook writes, relative to figures/ (provenance is added)
+#   params:    papermill parameters, injected as `-p name value` (values are YAML)
+#   resources: threads / mem_mb / runtime (minutes), used by the SLURM profile
+# Mixture convention used by every entry below (d = 2 throughout):
+#   mass_ratio = m1/m2, diameter_ratio = sigma1/sigma2, x1 = mole fraction of species 1;
+#   without `alpha22`: all alpha_ij = alpha (common coefficient of restitution);
+#   with `alpha22`:    alpha11 = alpha, alpha12 = (alpha + alpha22)/2 (Fig. 1(c), Fig. 3).
+# `targets` lists the entries `snakemake` (rule all) builds; an entry enters it when its
+# notebook runs against the library. The end-to-end test checks every output of every target.
+
+targets:
+  - fig_sketch
+  # to add when lib/deltamix has the modules they call:
+  # fig1_B, fig2_modes, fig_g0, fig3, fig4, table_hss, table_smallk, precision_report,
+  # fig_dsmc_hss, table_dsmc
+
+# Which parameter set the DSMC entries use: `ci` (seconds) or `reference` (hours, SLURM).
+# Override with `snakemake --config dsmc_set=reference`.
+dsmc_set: ci
+
+default_resources:
+  threads: 1
+  mem_mb: 2000
+  runtime: 10
+
+figures:
+  fig_sketch:
+    notebook: notebooks/fig_sketch.ipynb
+    caption: Fig. sketch (segregation geometry)
+    outputs: [fig_sketch.pdf, fig_sketch.png, data/fig_sketch_disks.csv]
+    params:
+      n_large: 7          # red disks (species 1, larger)
+      n_small: 16         # blue disks (species 2, smaller)
+      diameter_ratio: 2.0 # sigma1/sigma2 drawn
+      seed: 7             # placement of the disks
+
+  fig1_B:
+    notebook: notebooks/fig1_B.ipynb
+    caption: Fig. 1 (eigenvalue B versus alpha)
+    outputs: [fig1_B.pdf, fig1_B.png, data/fig1_B.csv]
+    params:
+      dim: 2
+      alpha_min: 0.1
+      alpha_max: 1.0
+      n_alpha: 91
+      mixtures:
+        a: {x1: 0.5, diameter_ratio: 2.0, mass_ratio: 4.0}
+        b: {x1: 0.5, diameter_ratio: 0.2, mass_ratio: 0.5}
+        c: {x1: 0.2, diameter_ratio: 1.0, mass_ratio: 1.0, alpha22: 0.9}
+
+  fig2_modes:
+    notebook: notebooks/fig2_modes.ipynb
+    caption: Fig. 2 (real parts of the longitudinal eigenvalues versus k)
+    outputs: [fig2_modes.pdf, fig2_modes.png, data/fig2_modes.csv]
+    params:
+      dim: 2
+      x1: 0.5
+      diameter_ratio: 0.2
+      mass_ratio: 0.5
+      alpha: 0.5
+      k_max: 0.5
+      n_k: 101
+
+  fig_g0:
+    notebook: notebooks/fig_g0.ipynb
+    caption: Fig. figg0 (Lambda = 0 in the (sigma1/sigma2, m1/m2) plane, g* = 0)
+    outputs: [fig_g0.pdf, fig_g0.png, data/fig_g0.csv]
+    params:
+      dim: 2
+      x1: 0.5
+      alpha: 0.5
+      g_star: 0.0
+      diameter_ratio_min: 1.0
+      diameter_ratio_max: 4.0
+      mass_ratio_min: 0.1
+      mass_ratio_max: 10.0
+      n_grid: 61
+
+  fig3:
+    notebook: notebooks/fig3.ipynb
+    caption: Fig. 3 (Lambda = 0 versus alpha11, |g*| -> infinity)
+    outputs: [fig3.pdf, fig3.png, data/fig3.csv]
+    params:
+      dim: 2
+      x1: 0.5
+      diameter_ratio: 2.0
+      alpha22: 0.9        # alpha12 = (alpha11 + alpha22)/2 (caption's typo corrected)
+      g_star: .inf        # |g*| -> infinity: sign(Lambda) = sign(D_p*)
+      alpha_min: 0.1
+      alpha_max: 1.0
+      mass_ratio_min: 0.1
+      mass_ratio_max: 10.0
+      n_grid: 61
+
+  fig4:
+    notebook: notebooks/fig4.ipynb
+    caption: Fig. 4 (Lambda = 0 versus common alpha, |g*| = 2)
+    outputs: [fig4.pdf, fig4.png, data/fig4.csv]
+    params:
+      dim: 2
+      x1: 0.5
+      diameter_ratio: 2.0
+      g_star: -2.0        # hot plate at the bottom, gravity down: g* < 0
+      alpha_min: 0.1
+      alpha_max: 1.0
+      mass_ratio_min: 0.1
+      mass_ratio_max: 10.0
+      n_grid: 61
+
+  table_hss:
+    notebook: notebooks/table_hss.ipynb
+    caption: HSS (Delta*, T1/T2) for the mixtures of the figures
+    outputs: [table_hss.md, data/table_hss.csv]
+    params:
+      dim: 2
+      alphas: [0.3, 0.5, 0.7, 0.9]
+      mixtures:
+        fig1a: {x1: 0.5, diameter_ratio: 2.0, mass_ratio: 4.0}
+        fig1b: {x1: 0.5, diameter_ratio: 0.2, mass_ratio: 0.5}
+        fig1c: {x1: 0.2, diameter_ratio: 1.0, mass_ratio: 1.0, alpha22: 0.9}
+        mono:  {x1: 0.5, diameter_ratio: 1.0, mass_ratio: 1.0}
+
+  table_smallk:
+    notebook: notebooks/table_smallk.ipynb
+    caption: Appendix B small-k expansion versus eigenvalues of M(k)
+    outputs: [table_smallk.md, data/table_smallk.csv]
+    params:
+      dim: 2
+      x1: 0.5
+      diameter_ratio: 0.2
+      mass_ratio: 0.5
+      alpha: 0.5
+      ks: [0.001, 0.003, 0.01, 0.03, 0.1]
+
+  precision_report:
+    notebook: notebooks/precision_report.ipynb
+    caption: float64 library versus the 40-digit mpmath path
+    outputs: [precision_report.md, data/precision_report.csv]
+    params:
+      dim: 2
+      dps: 40
+      alphas: [0.2, 0.5, 0.8, 0.95]
+      mixtures:
+        fig1a: {x1: 0.5, diameter_ratio: 2.0, mass_ratio: 4.0}
+        fig1b: {x1: 0.5, diameter_ratio: 0.2, mass_ratio: 0.5}
+        fig1c: {x1: 0.2, diameter_ratio: 1.0, mass_ratio: 1.0, alpha22: 0.9}
+
+  # DSMC family (notebooks written with lib/deltamix/dsmc.py). `params` is chosen from
+  # `param_sets[dsmc_set]`; `resources_by_set` likewise.
+  fig_dsmc_hss:
+    notebook: notebooks/fig_dsmc_hss.ipynb
+    caption: DSMC of the HSS (T1/T2 and Delta*) versus the Maxwellian theory
+    outputs: [fig_dsmc_hss.pdf, fig_dsmc_hss.png, data/fig_dsmc_hss.csv]
+    param_sets:
+      ci:
+        dim: 2
+        x1: 0.5
+        diameter_ratio: 2.0
+        mass_ratio: 4.0
+        alphas: [0.5, 0.9]
+        n_particles: 2000
+        collisions_per_particle: 200
+        n_replicas: 2
+        seed: 20260
+      reference:
+        dim: 2
+        x1: 0.5
+        diameter_ratio: 2.0
+        mass_ratio: 4.0
+        alphas: [0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9]
+        n_particles: 100000
+        collisions_per_particle: 5000
+        n_replicas: 16
+        seed: 20260
+    resources_by_set:
+      ci: {threads: 1, mem_mb: 2000, runtime: 10}
+      reference: {threads: 16, mem_mb: 16000, runtime: 720}
+
+  table_dsmc:
+    notebook: notebooks/table_dsmc.ipynb
+    caption: DSMC temperature ratio and cooling-rate balance, table
+    outputs: [table_dsmc.md, data/table_dsmc.csv]
+    param_sets:
+      ci:
+        dim: 2
+        alpha: 0.5
+        mixtures:
+          fig1a: {x1: 0.5, diameter_ratio: 2.0, mass_ratio: 4.0}
+          fig1b: {x1: 0.5, diameter_ratio: 0.2, mass_ratio: 0.5}
+        n_particles: 2000
+        collisions_per_particle: 200
+        n_replicas: 2
+        seed: 20261
+      reference:
+        dim: 2
+        alpha: 0.5
+        mixtures:
+          fig1a: {x1: 0.5, diameter_ratio: 2.0, mass_ratio: 4.0}
+          fig1b: {x1: 0.5, diameter_ratio: 0.2, mass_ratio: 0.5}
+          fig1c: {x1: 0.2, diameter_ratio: 1.0, mass_ratio: 1.0, alpha22: 0.9}
+        n_particles: 100000
+        collisions_per_particle: 5000
+        n_replicas: 16
+        seed: 20261
+    resources_by_set:
+      ci: {threads: 1, mem_mb: 2000, runtime: 10}
+      reference: {threads: 16, mem_mb: 16000, runtime: 720}

@@ -1,0 +1,240 @@
+#!/usr/bin/env python
+"""Run one figure notebook with papermill and write its provenance record.
+
+    python workflow/scripts/run_notebook.py NAME --notebook notebooks/NAME.ipynb \
+        --rule RULE --config config/config.yaml --inputs FILE... \
+        --outputs figures/a.pdf ... --provenance figures/NAME.provenance.json \
+        --executed results/notebooks/NAME.ipynb -p key value -p key value ...
+
+Values after ``-p name`` are YAML (``-p alphas "[0.3, 0.5]"``, ``-p g_star .inf``).
+
+Atomic outputs
+--------------
+The notebook never writes into ``figures/``. It gets one extra parameter, ``outdir``: a
+fresh directory under ``results/tmp/`` on the same file system, where it writes its files
+under the same relative names they have below ``figures/``. Only when the whole notebook
+has run and the set of files it wrote is exactly the declared one are they moved into
+place with ``os.replace`` (atomic per file), the provenance record last, itself written
+to a temporary name and renamed. A failing notebook, a missing or an unexpected file, an
+exception, SIGINT or SIGTERM leave ``figures/`` untouched and the temporary directory
+removed. The one window left, a hard kill (SIGKILL, power loss) between two renames, is
+closed by Snakemake: it records every running job's outputs as incomplete in
+``.snakemake/incomplete/`` before the job starts and clears the mark only after the job
+succeeded, so a later run reruns such a job (``rerun-incomplete: true`` in the profiles)
+instead of trusting its outputs; and it deletes the outputs of a job that failed.
+
+Kernel start-up race
+--------------------
+jupyter_client picks TCP ports for a new kernel by binding to port 0, reading the port and
+closing the socket; the kernel binds it later. Two notebooks started at once by different
+processes can be handed the same port in that window (jupyter_client issue #487; its
+``LocalPortCache`` only protects kernels of one process), and one kernel then dies at
+start-up. Here kernels talk over ZeroMQ ``ipc`` (Unix-domain sockets) whose endpoints are
+files in a private directory made for this one run (``mkdtemp``), so there is no shared
+name space to race for, and no lock is needed. tests/test_workflow.py starts many kernels
+at once to check it.
+"""
+from __future__ import annotations
+
+import argparse
+import datetime as _dt
+import hashlib
+import importlib.metadata
+import json
+import os
+import platform
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import yaml
+
+REPO = Path(__file__).resolve().parents[2]
+TMP_ROOT = REPO / "results" / "tmp"
+
+
+# ----------------------------------------------------------------------------- kernels
+def ipc_kernel_manager_class(private_dir):
+    """An ``AsyncKernelManager`` whose channels are Unix sockets in ``private_dir``."""
+    from jupyter_client.manager import AsyncKernelManager
+
+    class PrivateIPCKernelManager(AsyncKernelManager):
+        def __init__(self, **kwargs):
+            kwargs.setdefault("transport", "ipc")
+            kwargs.setdefault("ip", os.path.join(private_dir, "k"))
+            kwargs.setdefault("connection_file", os.path.join(private_dir, "kernel.json"))
+            super().__init__(**kwargs)
+
+    return PrivateIPCKernelManager
+
+
+def execute(notebook, executed, parameters, cwd):
+    """Execute ``notebook`` with papermill, saving the executed copy to ``executed``."""
+    import papermill
+
+    # short path: AF_UNIX socket names are limited to 107 bytes
+    with tempfile.TemporaryDirectory(prefix="nbk-") as private_dir:
+        papermill.execute_notebook(
+            str(notebook),
+            str(executed),
+            parameters=parameters,
+            kernel_name="python3",
+            cwd=str(cwd),
+            progress_bar=False,
+            log_output=False,
+            kernel_manager_class=ipc_kernel_manager_class(private_dir),
+            # concurrent kernels must not share IPython's sqlite history file
+            extra_arguments=["--HistoryManager.hist_file=:memory:"],
+            shutdown_kernel="immediate",  # all cells are done; skip the graceful wait
+        )
+
+
+# -------------------------------------------------------------------------- provenance
+def sha256(path):
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def _git(*args):
+    try:
+        out = subprocess.run(["git", *args], cwd=REPO, capture_output=True, text=True,
+                             timeout=20, check=True)
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return out.stdout.strip()
+
+
+def git_state():
+    """Commit of the work tree and whether its tracked sources differ from it.
+
+    ``figures/`` is left out of the dirty check: it holds this workflow's own outputs,
+    which other jobs of the same run may be replacing at that moment.
+    """
+    commit = _git("rev-parse", "HEAD")
+    if commit is None:
+        return {"commit": None, "dirty": None}
+    status = _git("status", "--porcelain", "--untracked-files=no", "--", ".", ":(exclude)figures")
+    return {"commit": commit, "dirty": bool(status)}
+
+
+def environment():
+    packages = {}
+    for dist in importlib.metadata.distributions():
+        name = dist.metadata["Name"]
+        if name:
+            packages[name] = dist.version
+    return {
+        "python": sys.version,
+        "implementation": platform.python_implementation(),
+        "executable": sys.executable,
+        "platform": platform.platform(),
+        "machine": platform.machine(),
+        "packages": dict(sorted(packages.items(), key=lambda kv: kv[0].lower())),
+    }
+
+
+def _rel(path):
+    path = Path(path).resolve()
+    try:
+        return str(path.relative_to(REPO))
+    except ValueError:
+        return str(path)
+
+
+def write_json_atomic(path, data):
+    path = Path(path)
+    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
+    tmp.write_text(json.dumps(data, indent=1, sort_keys=False) + "\n")
+    os.replace(tmp, path)
+
+
+# -------------------------------------------------------------------------------- main
+def parse_args(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("name", help="config entry (figures.<name>)")
+    p.add_argument("--notebook", required=True)
+    p.add_argument("--rule", required=True)
+    p.add_argument("--config", required=True, help="the workflow's config file (hashed)")
+    p.add_argument("--inputs", nargs="*", default=[], help="every rule input (hashed)")
+    p.add_argument("--outputs", nargs="+", required=True,
+                   help="declared outputs below --figures-dir, provenance excluded")
+    p.add_argument("--figures-dir", default="figures")
+    p.add_argument("--provenance", required=True)
+    p.add_argument("--executed", required=True, help="where the executed notebook goes")
+    p.add_argument("-p", "--parameter", nargs=2, action="append", default=[],
+                   metavar=("NAME", "VALUE"), help="papermill parameter, value in YAML")
+    return p.parse_args(argv)
+
+
+def _raise_on_sigterm(signum, frame):
+    raise SystemExit(128 + signum)
+
+
+def main(argv=None):
+    args = parse_args(argv)
+    signal.signal(signal.SIGTERM, _raise_on_sigterm)  # run the clean-up below
+    parameters = {k: yaml.safe_load(v) for k, v in args.parameter}
+    if "outdir" in parameters:
+        raise ValueError("parameter 'outdir' is reserved for run_notebook.py")
+
+    figures_dir = Path(args.figures_dir).resolve()
+    targets = [Path(o).resolve() for o in args.outputs]
+    relnames = [t.relative_to(figures_dir) for t in targets]  # ValueError if outside
+    executed = Path(args.executed).resolve()
+    executed.parent.mkdir(parents=True, exist_ok=True)
+
+    # Library imports in the kernel: the checkout's lib/ first; a headless backend.
+    env_path = os.environ.get("PYTHONPATH", "")
+    os.environ["PYTHONPATH"] = os.pathsep.join(p for p in (str(REPO / "lib"), env_path) if p)
+    os.environ["MPLBACKEND"] = "Agg"
+    os.environ.setdefault("SOURCE_DATE_EPOCH", "0")  # reproducible PDF metadata
+
+    TMP_ROOT.mkdir(parents=True, exist_ok=True)
+    outdir = Path(tempfile.mkdtemp(prefix=f"{args.name}-", dir=TMP_ROOT))
+    start_wall = _dt.datetime.now(_dt.timezone.utc)
+    t0 = time.perf_counter()
+    try:
+        git = git_state()
+        execute(args.notebook, executed, {**parameters, "outdir": str(outdir)},
+                cwd=Path(args.notebook).resolve().parent)
+        written = {p.relative_to(outdir) for p in outdir.rglob("*") if p.is_file()}
+        missing = sorted(map(str, set(relnames) - written))
+        extra = sorted(map(str, written - set(relnames)))
+        if missing or extra:
+            raise RuntimeError(f"{args.notebook}: outputs differ from the declared ones in "
+                               f"the config: missing {missing}, undeclared {extra}")
+        end_wall = _dt.datetime.now(_dt.timezone.utc)
+        record = {
+            "name": args.name,
+            "rule": args.rule,
+            "notebook": _rel(args.notebook),
+            "executed_notebook": _rel(executed),
+            "git": git,
+            "parameters": parameters,
+            "config": {"path": _rel(args.config), "sha256": sha256(args.config)},
+            "inputs": {_rel(i): sha256(i) for i in sorted(set(args.inputs) | {args.notebook})},
+            "runner": {"path": _rel(__file__), "sha256": sha256(__file__)},
+            "environment": environment(),
+            "start": start_wall.isoformat(),
+            "end": end_wall.isoformat(),
+            "duration_s": round(time.perf_counter() - t0, 3),
+            "outputs": {_rel(t): sha256(outdir / r) for t, r in zip(targets, relnames)},
+        }
+        for target, rel in zip(targets, relnames):
+            target.parent.mkdir(parents=True, exist_ok=True)
+            os.replace(outdir / rel, target)
+        write_json_atomic(args.provenance, record)
+    finally:
+        shutil.rmtree(outdir, ignore_errors=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
