@@ -1,0 +1,116 @@
+# deltamix: reproduction of Garzo, Brito & Soto (confined quasi-2D granular mixture).
+#
+#   make figures   build every figure (Snakemake, 2 cores)
+#   make test      run the whole test suite (this is what .ci/run calls)
+#   make lab       JupyterLab on notebooks/ with the project's kernel
+#   make venv      create/refresh .venv from environment.lock (run implicitly by the above)
+#   make lock      regenerate environment.lock from requirements.in
+#   make report    Snakemake HTML report -> results/report.html
+#   make clean     remove results/ and .snakemake/ (figures/ is kept)
+#
+# Needs only python3.11, pip (bundled with it) and make.  Nothing is registered
+# outside .venv (the Jupyter kernel spec is installed with --sys-prefix).
+
+SHELL       := /bin/bash
+.SHELLFLAGS := -eu -o pipefail -c
+.DEFAULT_GOAL := help
+.DELETE_ON_ERROR:
+
+PYTHON      ?= python3.11
+VENV        := .venv
+VPY         := $(VENV)/bin/python
+LOCK        := environment.lock
+REQS        := requirements.in
+# Stamp files: the venv is rebuilt from scratch whenever environment.lock is newer.
+STAMP_LOCK  := $(VENV)/.installed-from-lock
+STAMP_EDIT  := $(VENV)/.installed-editable
+KERNEL_NAME := deltamix
+KERNEL_JSON := $(VENV)/share/jupyter/kernels/$(KERNEL_NAME)/kernel.json
+PIP         := $(VPY) -m pip --disable-pip-version-check
+PIP_INSTALL := $(PIP) install --progress-bar off --require-hashes
+
+# Lock tool (only for `make lock`): uv, pinned, in a scratch venv under build/ (git-ignored).
+UV_VERSION  ?= 0.13.15
+UV_VENV     := build/uv-venv
+UV          := $(UV_VENV)/bin/uv
+LOCK_CMD    := pip compile --generate-hashes --python-version 3.11 $(REQS) -o $(LOCK)
+
+PROFILE_DIR := workflow/profiles/default
+SMK_ARGS    ?=
+LAB_ARGS    ?=
+CORES       ?= 2
+
+.PHONY: help venv figures test lab lock report clean
+
+help:
+	@sed -n '3,10p' Makefile | sed 's/^# *//'
+
+# --------------------------------------------------------------------------- venv
+venv: $(STAMP_LOCK) $(STAMP_EDIT)
+	@echo "==> $(VENV) is up to date with $(LOCK) ($$($(VPY) --version), $$(grep -c '^[a-z0-9]' $(LOCK)) locked packages)"
+
+$(STAMP_LOCK): $(LOCK)
+	@command -v $(PYTHON) >/dev/null 2>&1 || { \
+	  echo "ERROR: '$(PYTHON)' not found on PATH; install CPython 3.11 or run 'make PYTHON=/path/to/python3.11 ...'" >&2; exit 1; }
+	@$(PYTHON) -c 'import sys; sys.exit(0 if sys.version_info[:2] == (3, 11) else 1)' || { \
+	  echo "ERROR: '$(PYTHON)' is Python $$($(PYTHON) -c 'import platform; print(platform.python_version())'); environment.lock is for Python 3.11" >&2; exit 1; }
+	@if [ -e $(VENV) ]; then echo "==> $(LOCK) is newer than $(VENV) (or its last install failed): rebuilding $(VENV) from scratch"; rm -rf $(VENV); fi
+	@echo "==> creating $(VENV) with $$(command -v $(PYTHON))"
+	$(PYTHON) -m venv $(VENV)
+	@echo "==> installing the build backend (setuptools, wheel) from $(LOCK), hash-checked"
+	awk '/^(setuptools|wheel)==/{p=1} p{print} p && !/\\$$/{p=0}' $(LOCK) > $(VENV)/build-backend.lock
+	$(PIP_INSTALL) --no-deps --only-binary :all: -r $(VENV)/build-backend.lock
+	@echo "==> installing every package of $(LOCK), hash-checked, no build isolation (no unhashed downloads)"
+	$(PIP_INSTALL) --no-build-isolation -r $(LOCK)
+	@echo "==> checking the installed set is consistent"
+	$(PIP) check
+	@touch $@
+
+$(STAMP_EDIT): $(STAMP_LOCK) pyproject.toml
+	@echo "==> installing the deltamix package (lib/deltamix) in editable mode into $(VENV)"
+	$(PIP) install --progress-bar off --no-deps --no-build-isolation -e .
+	@touch $@
+
+$(KERNEL_JSON): $(STAMP_LOCK)
+	@echo "==> registering Jupyter kernel '$(KERNEL_NAME)' inside $(VENV) (--sys-prefix, nothing global)"
+	$(VPY) -m ipykernel install --sys-prefix --name $(KERNEL_NAME) --display-name "Python 3.11 (deltamix .venv)"
+
+# --------------------------------------------------------------------------- use
+figures: venv
+	@test -f Snakefile || { echo "ERROR: no Snakefile at the repository root" >&2; exit 1; }
+	@if [ -f $(PROFILE_DIR)/config.yaml ]; then \
+	  echo "==> snakemake --cores $(CORES) --workflow-profile $(PROFILE_DIR) $(SMK_ARGS)"; \
+	  $(VENV)/bin/snakemake --cores $(CORES) --workflow-profile $(PROFILE_DIR) $(SMK_ARGS); \
+	else \
+	  echo "==> snakemake --cores $(CORES) $(SMK_ARGS)  (no $(PROFILE_DIR)/config.yaml)"; \
+	  $(VENV)/bin/snakemake --cores $(CORES) $(SMK_ARGS); \
+	fi
+
+test: venv
+	@echo "==> running the whole test suite: $(VPY) -m pytest"
+	$(VPY) -m pytest
+
+lab: venv $(KERNEL_JSON)
+	@echo "==> JupyterLab on notebooks/ with kernel '$(KERNEL_NAME)' (Ctrl-C to stop)"
+	$(VENV)/bin/jupyter lab --notebook-dir=notebooks --MappingKernelManager.default_kernel_name=$(KERNEL_NAME) $(LAB_ARGS)
+
+report: venv
+	@test -f Snakefile || { echo "ERROR: no Snakefile at the repository root" >&2; exit 1; }
+	@echo "==> snakemake --report results/report.html"
+	$(VENV)/bin/snakemake --report results/report.html
+
+# --------------------------------------------------------------------------- maintenance
+lock: $(REQS)
+	@command -v $(PYTHON) >/dev/null 2>&1 || { echo "ERROR: '$(PYTHON)' not found on PATH" >&2; exit 1; }
+	@if [ ! -x $(UV) ] || [ "$$($(UV) --version | cut -d' ' -f2)" != "$(UV_VERSION)" ]; then \
+	  echo "==> installing uv==$(UV_VERSION) into $(UV_VENV) (a scratch venv used only for locking)"; \
+	  rm -rf $(UV_VENV); $(PYTHON) -m venv $(UV_VENV); \
+	  $(UV_VENV)/bin/python -m pip install --disable-pip-version-check --progress-bar off -q uv==$(UV_VERSION); \
+	fi
+	@echo "==> uv $(LOCK_CMD)"
+	$(UV) $(LOCK_CMD)
+	@echo "==> $(LOCK) regenerated; 'make venv' will now rebuild $(VENV)"
+
+clean:
+	@echo "==> removing results/ and .snakemake/ (figures/ is kept)"
+	rm -rf results .snakemake
