@@ -1,0 +1,442 @@
+"""Numba kernels of the DSMC of the homogeneous Delta-model mixture (see deltamix.dsmc, docs/dsmc.md).
+
+Layout: velocities ``v`` of shape (N, d), C-contiguous; particles 0..N1-1 are species 1, N1..N-1
+species 2. Pair types are t = 0: (1,1), 1: (2,2), 2: (1,2). All randomness comes from the
+xoshiro256** state array passed in (explicit state: deterministic for a given seed, independent
+of any global state and of how a run is cut into chunks).
+
+Process simulated (majorant-frequency method): unordered pair {k, l} of type t = (i, j) collides
+with direction sigma_hat in d sigma_hat at rate
+    w_t * sigma_ij^(d-1) * Theta(sigma_hat.g) (sigma_hat.g) d sigma_hat,   g = v_k - v_l,
+with w_t = (n/N) N_i/(N_i - 1) for like pairs and w_t = n/N for unlike pairs, so that a particle
+of species i meets species j at the Boltzmann rate n_j sigma_ij^(d-1) int d sigma (sigma.g)_+ of
+Eq. (1.2) (n = 1 in the simulation units). Candidates are generated at the majorant rate
+    Lambda = sum_t P_t w_t sigma_t^(d-1) K gmax_t,   P_t = number of pairs of type t,
+with gmax_t = vmax_i + vmax_j >= |v_k - v_l| a rigorous bound (vmax_i = max speed of species i,
+raised whenever a collision produces a faster particle, recomputed exactly at every sample) and
+  - mode KERNEL (default): K = beta_d = pi^((d-1)/2)/Gamma((d+1)/2) = int d sigma (sigma.e)_+ ;
+    accept with probability |g|/gmax_t, then draw sigma_hat from the density
+    (sigma_hat.g)_+ / (beta_d |g|) on the sphere (exact, no rejection);
+  - mode UNIFORM: K = S_d = 2 pi^(d/2)/Gamma(d/2) (area of the unit sphere); draw sigma_hat
+    uniformly on the sphere and accept with probability (sigma_hat.g)_+/gmax_t.
+Both modes simulate the same Markov jump process; KERNEL rejects less.
+Each candidate advances the time by 1/Lambda (time unit 1/(n sigma12^(d-1) v0)).
+"""
+from __future__ import annotations
+
+import math
+
+import numba as nb
+import numpy as np
+
+MODE_KERNEL = 0
+MODE_UNIFORM = 1
+
+# columns of the sample array written at each sample time
+COL_COLL, COL_TIME, COL_T1, COL_T2, COL_V2_1, COL_V2_2, COL_V4_1, COL_V4_2, COL_P = range(9)
+N_COLS = 9
+
+
+# ----------------------------------------------------------------------------- random numbers
+# xoshiro256** (Blackman & Vigna 2018, https://prng.di.unimi.it/xoshiro256starstar.c) with its
+# state in a uint64[4] array: ~2.5 ns per double inside numba, versus ~6 ns for a
+# numpy.random.Generator passed into numba. Seeded from numpy.random.SeedSequence.generate_state.
+_U = nb.uint64
+
+
+@nb.njit(inline="always")
+def _rotl(x, k):
+    return (x << _U(k)) | (x >> _U(64 - k))
+
+
+@nb.njit(inline="always", nogil=True)
+def next_u64(s):
+    """Next 64-bit output of xoshiro256** (state ``s`` updated in place)."""
+    s0 = s[0]
+    s1 = s[1]
+    s2 = s[2]
+    s3 = s[3]
+    r = _rotl(s1 * _U(5), 7) * _U(9)
+    t = s1 << _U(17)
+    s2 ^= s0
+    s3 ^= s1
+    s1 ^= s2
+    s0 ^= s3
+    s2 ^= t
+    s3 = _rotl(s3, 45)
+    s[0] = s0
+    s[1] = s1
+    s[2] = s2
+    s[3] = s3
+    return r
+
+
+@nb.njit(inline="always", nogil=True)
+def next_double(s):
+    """Uniform double in [0, 1) from the top 53 bits of next_u64."""
+    return (next_u64(s) >> _U(11)) * (1.0 / 9007199254740992.0)
+
+
+@nb.njit(nogil=True)
+def next_normal(s):
+    """Standard normal (Marsaglia polar method)."""
+    while True:
+        a = 2.0 * next_double(s) - 1.0
+        b = 2.0 * next_double(s) - 1.0
+        q = a * a + b * b
+        if 0.0 < q < 1.0:
+            return a * math.sqrt(-2.0 * math.log(q) / q)
+
+
+@nb.njit(cache=True, nogil=True)
+def fill_u64(s, n):
+    """Test utility: n raw outputs of the generator."""
+    out = np.empty(n, dtype=np.uint64)
+    for i in range(n):
+        out[i] = next_u64(s)
+    return out
+
+
+@nb.njit(cache=True, nogil=True)
+def fill_double(s, n):
+    """Test utility: n uniform doubles."""
+    out = np.empty(n)
+    for i in range(n):
+        out[i] = next_double(s)
+    return out
+
+
+@nb.njit(cache=True, nogil=True)
+def collide(v, k, l, shat, mu_lk, mu_kl, alpha, delta):
+    """Direct collision rule of the Delta-model (inverse of Eqs. 1.3-1.4), in place.
+
+    For particle k (species i) and l (species j) with sigma_hat.g > 0, g = v_k - v_l:
+        v_k' = v_k - mu_ji [(1 + alpha_ij)(sigma_hat.g) + 2 Delta] sigma_hat
+        v_l' = v_l + mu_ij [(1 + alpha_ij)(sigma_hat.g) + 2 Delta] sigma_hat
+    with mu_ij = m_i/(m_i + m_j); ``mu_lk`` = mu_ji, ``mu_kl`` = mu_ij. The normal relative
+    velocity becomes -(alpha g_n + 2 Delta). Returns g_n = sigma_hat.g (before the collision).
+    """
+    d = v.shape[1]
+    gn = 0.0
+    for c in range(d):
+        gn += shat[c] * (v[k, c] - v[l, c])
+    J = (1.0 + alpha) * gn + 2.0 * delta
+    for c in range(d):
+        v[k, c] -= mu_lk * J * shat[c]
+        v[l, c] += mu_kl * J * shat[c]
+    return gn
+
+
+@nb.njit(cache=True, nogil=True)
+def _speeds2_max(v, start, stop):
+    d = v.shape[1]
+    m = 0.0
+    for k in range(start, stop):
+        s = 0.0
+        for c in range(d):
+            s += v[k, c] * v[k, c]
+        if s > m:
+            m = s
+    return m
+
+
+@nb.njit(cache=True, nogil=True)
+def moments(v, n1, masses, out_row):
+    """Write T1, T2, <V^2>_i, <V^4>_i (V = v - U, U the mass-weighted mean velocity) and
+    |total momentum| into ``out_row`` (columns COL_T1..COL_P)."""
+    n, d = v.shape
+    m1 = masses[0]
+    m2 = masses[1]
+    P = np.zeros(d)
+    for k in range(n):
+        m = m1 if k < n1 else m2
+        for c in range(d):
+            P[c] += m * v[k, c]
+    M = m1 * n1 + m2 * (n - n1)
+    pn = 0.0
+    for c in range(d):
+        pn += P[c] * P[c]
+    s2 = np.zeros(2)
+    s4 = np.zeros(2)
+    for k in range(n):
+        sp = 0 if k < n1 else 1
+        w = 0.0
+        for c in range(d):
+            x = v[k, c] - P[c] / M
+            w += x * x
+        s2[sp] += w
+        s4[sp] += w * w
+    n2 = n - n1
+    v2_1 = s2[0] / n1
+    v2_2 = s2[1] / n2
+    out_row[COL_V2_1] = v2_1
+    out_row[COL_V2_2] = v2_2
+    out_row[COL_V4_1] = s4[0] / n1
+    out_row[COL_V4_2] = s4[1] / n2
+    out_row[COL_T1] = m1 * v2_1 / d
+    out_row[COL_T2] = m2 * v2_2 / d
+    out_row[COL_P] = math.sqrt(pn)
+
+
+@nb.njit(cache=True, nogil=True)
+def _sample_direction_kernel(ghat, u, rng, shat):
+    """sigma_hat with density (sigma_hat.ghat)_+ / beta_d on the unit sphere.
+
+    sigma_hat = cos(th) ghat + sin(th) e, e uniform on the unit sphere orthogonal to ghat,
+    sin(th)^2 ~ Beta((d-1)/2, 1), i.e. sin(th) = u^(1/(d-1)). In d = 2 this is sin(th) uniform
+    on [-1, 1]."""
+    d = ghat.shape[0]
+    if d == 2:
+        s = 2.0 * u - 1.0
+        c = math.sqrt(max(0.0, 1.0 - s * s))
+        shat[0] = c * ghat[0] - s * ghat[1]
+        shat[1] = c * ghat[1] + s * ghat[0]
+        return
+    s = u ** (1.0 / (d - 1))
+    c = math.sqrt(max(0.0, 1.0 - s * s))
+    while True:
+        zg = 0.0
+        for a in range(d):
+            shat[a] = next_normal(rng)
+            zg += shat[a] * ghat[a]
+        zn = 0.0
+        for a in range(d):
+            shat[a] -= zg * ghat[a]
+            zn += shat[a] * shat[a]
+        if zn > 1e-24:
+            break
+    zn = math.sqrt(zn)
+    for a in range(d):
+        shat[a] = c * ghat[a] + s * shat[a] / zn
+
+
+@nb.njit(cache=True, nogil=True)
+def _sample_direction_uniform(rng, shat):
+    """sigma_hat uniform on the unit sphere S^(d-1)."""
+    d = shat.shape[0]
+    if d == 2:
+        phi = 2.0 * math.pi * next_double(rng)
+        shat[0] = math.cos(phi)
+        shat[1] = math.sin(phi)
+        return
+    while True:
+        zn = 0.0
+        for a in range(d):
+            shat[a] = next_normal(rng)
+            zn += shat[a] * shat[a]
+        if zn > 1e-24:
+            break
+    zn = math.sqrt(zn)
+    for a in range(d):
+        shat[a] /= zn
+
+
+@nb.njit(cache=True, nogil=True)
+def _majorant(vmax2, rate_prefactor, mj):
+    """Majorant data from the squared maximal speeds vmax2 = (vmax_1^2, vmax_2^2).
+
+    gmax_11 = 2 vmax_1, gmax_22 = 2 vmax_2, gmax_12 = vmax_1 + vmax_2 bound |v_k - v_l| for every
+    pair of the type; Lambda_t = rate_prefactor[t] gmax_t. Fills ``mj`` with
+    (Lambda, c0, c1, 1/p0, 1/p1, 1/p2, 1/gmax_11, 1/gmax_22, 1/gmax_12) where c0 = p0,
+    c1 = p0 + p1 are the cumulative type probabilities p_t = Lambda_t/Lambda."""
+    a = math.sqrt(vmax2[0])
+    b = math.sqrt(vmax2[1])
+    g0 = 2.0 * a
+    g1 = 2.0 * b
+    g2 = a + b
+    l0 = rate_prefactor[0] * g0
+    l1 = rate_prefactor[1] * g1
+    l2 = rate_prefactor[2] * g2
+    lam = l0 + l1 + l2
+    mj[0] = lam
+    mj[1] = l0 / lam
+    mj[2] = (l0 + l1) / lam
+    mj[3] = lam / l0 if l0 > 0 else 0.0
+    mj[4] = lam / l1 if l1 > 0 else 0.0
+    mj[5] = lam / l2 if l2 > 0 else 0.0
+    mj[6] = 1.0 / g0 if g0 > 0 else 0.0
+    mj[7] = 1.0 / g1 if g1 > 0 else 0.0
+    mj[8] = 1.0 / g2 if g2 > 0 else 0.0
+
+
+@nb.njit(cache=True, nogil=True)
+def run(v, n1, masses, alphas, delta, rate_prefactor, mode, n_samples, coll_per_sample,
+        rng, state, out):
+    """Advance the system through ``n_samples`` sampling intervals of ``coll_per_sample``
+    accepted collisions each, writing one row of ``out`` (shape (n_samples, N_COLS)) after each.
+
+    ``state`` (float64[6]) carries (time, accepted collisions, candidates, accepted collisions
+    of type 11, 22, 12) across calls;
+    ``rng`` is the xoshiro256** state (uint64[4]). ``rate_prefactor[t]`` = P_t w_t sigma_t^(d-1) K
+    (see module docstring), ``alphas`` = (alpha11, alpha22, alpha12), ``masses`` = (m1, m2) in
+    units of mbar. The majorant is recomputed exactly after every sample, so the random stream
+    and the trajectory do not depend on how the run is split into calls.
+    """
+    n, d = v.shape
+    n2 = n - n1
+    m1 = masses[0]
+    m2 = masses[1]
+    mu12 = m1 / (m1 + m2)
+    mu21 = m2 / (m1 + m2)
+    a11 = alphas[0]
+    a22 = alphas[1]
+    a12 = alphas[2]
+    vmax2 = np.zeros(2)
+    mj = np.zeros(9)
+    g = np.zeros(d)
+    ghat = np.zeros(d)
+    shat = np.zeros(d)
+    t = state[0]
+    n_acc_tot = state[1]
+    n_cand_tot = state[2]
+    n_t0 = 0
+    n_t1 = 0
+    n_t2 = 0
+    # the fractional part of the type/first-index draw picks the partner when enough bits are
+    # left (53 bits minus log2(N_a/p_t) for the first index); otherwise a fresh draw
+    use_bits = (n1 < 2 ** 13) and (n2 < 2 ** 13)
+    uniform = mode == MODE_UNIFORM
+    for s in range(n_samples):
+        vmax2[0] = _speeds2_max(v, 0, n1)
+        vmax2[1] = _speeds2_max(v, n1, n)
+        _majorant(vmax2, rate_prefactor, mj)
+        lam = mj[0]
+        c0 = mj[1]
+        c1 = mj[2]
+        acc = 0
+        cand_since = 0
+        while acc < coll_per_sample:
+            cand_since += 1
+            u = next_double(rng)
+            if u < c0:
+                u = u * mj[3]
+                na = n1
+                nbm = n1 - 1
+                offa = 0
+                offb = 0
+                ginv = mj[6]
+                like = True
+            elif u < c1:
+                u = (u - c0) * mj[4]
+                na = n2
+                nbm = n2 - 1
+                offa = n1
+                offb = n1
+                ginv = mj[7]
+                like = True
+            else:
+                u = (u - c1) * mj[5]
+                na = n1
+                nbm = n2
+                offa = 0
+                offb = n1
+                ginv = mj[8]
+                like = False
+            x = u * na
+            ia = int(x)
+            if ia >= na:
+                ia = na - 1
+            if use_bits:
+                ub = x - ia
+            else:
+                ub = next_double(rng)
+            ib = int(ub * nbm)
+            if ib >= nbm:
+                ib = nbm - 1
+            if like and ib >= ia:
+                ib += 1
+            k = offa + ia
+            l = offb + ib
+            ua = next_double(rng)
+            if not uniform:
+                g2_ = 0.0
+                for c in range(d):
+                    g[c] = v[k, c] - v[l, c]
+                    g2_ += g[c] * g[c]
+                gabs = math.sqrt(g2_)
+                p = gabs * ginv
+                if ua >= p:
+                    continue
+                for c in range(d):
+                    ghat[c] = g[c] / gabs
+                _sample_direction_kernel(ghat, ua / p, rng, shat)
+            else:
+                _sample_direction_uniform(rng, shat)
+                gn = 0.0
+                for c in range(d):
+                    gn += shat[c] * (v[k, c] - v[l, c])
+                if ua >= gn * ginv:
+                    continue
+            if like:
+                if offa == 0:
+                    collide(v, k, l, shat, 0.5, 0.5, a11, delta)
+                    n_t0 += 1
+                else:
+                    collide(v, k, l, shat, 0.5, 0.5, a22, delta)
+                    n_t1 += 1
+            else:
+                collide(v, k, l, shat, mu21, mu12, a12, delta)
+                n_t2 += 1
+            acc += 1
+            # keep the majorant a rigorous bound
+            sk = 0.0
+            sl = 0.0
+            for c in range(d):
+                sk += v[k, c] * v[k, c]
+                sl += v[l, c] * v[l, c]
+            spk = 0 if k < n1 else 1
+            spl = 0 if l < n1 else 1
+            if sk > vmax2[spk] or sl > vmax2[spl]:
+                if sk > vmax2[spk]:
+                    vmax2[spk] = sk
+                if sl > vmax2[spl]:
+                    vmax2[spl] = sl
+                t += cand_since / lam
+                n_cand_tot += cand_since
+                cand_since = 0
+                _majorant(vmax2, rate_prefactor, mj)
+                lam = mj[0]
+                c0 = mj[1]
+                c1 = mj[2]
+        t += cand_since / lam
+        n_cand_tot += cand_since
+        n_acc_tot += acc
+        out[s, COL_COLL] = n_acc_tot
+        out[s, COL_TIME] = t
+        moments(v, n1, masses, out[s])
+    state[0] = t
+    state[1] = n_acc_tot
+    state[2] = n_cand_tot
+    state[3] += n_t0
+    state[4] += n_t1
+    state[5] += n_t2
+
+
+@nb.njit(cache=True, nogil=True)
+def collide_pair(v1, v2, m1, m2, shat, alpha, delta):
+    """Test/utility wrapper: the numba collision rule applied to copies of two velocities.
+    Returns (v1', v2')."""
+    d = v1.shape[0]
+    v = np.empty((2, d))
+    for c in range(d):
+        v[0, c] = v1[c]
+        v[1, c] = v2[c]
+    collide(v, 0, 1, shat, m2 / (m1 + m2), m1 / (m1 + m2), alpha, delta)
+    return v[0].copy(), v[1].copy()
+
+
+@nb.njit(cache=True, nogil=True)
+def sample_directions(ghat, n, mode, rng):
+    """Test utility: n directions drawn by the kernel's samplers (mode KERNEL: density
+    (sigma.ghat)_+/beta_d; mode UNIFORM: uniform on the sphere)."""
+    d = ghat.shape[0]
+    out = np.empty((n, d))
+    shat = np.empty(d)
+    for i in range(n):
+        if mode == MODE_KERNEL:
+            _sample_direction_kernel(ghat, next_double(rng), rng, shat)
+        else:
+            _sample_direction_uniform(rng, shat)
+        for c in range(d):
+            out[i, c] = shat[c]
+    return out

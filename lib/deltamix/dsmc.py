@@ -1,0 +1,618 @@
+"""Direct simulation Monte Carlo (DSMC) of the homogeneous Boltzmann equation (1.1)-(1.2) of a
+binary Delta-model mixture: the homogeneous steady state (HSS) that Eq. (n1) approximates with
+the Maxwellian cooling rates (1.29.2).
+
+Units (docs/dsmc.md): masses in mbar = (m1+m2)/2, lengths in sigma12, velocities in an arbitrary
+v0 (``delta`` = Delta/v0, default 1, so that v0 = Delta), number density n = 1, time in
+t0 = 1/(n sigma12^(d-1) v0). Temperatures are in mbar v0^2. The measured steady quantities
+(T1/T2, Delta* = Delta/sqrt(2T/mbar), T* = 1/Delta*^2, a2_i) are dimensionless; time series
+are also given against the number of collisions per particle.
+
+Collision rule: the direct form of Eqs. (1.3)-(1.4) (see ``collision_rule``). Collision rates:
+those of the Boltzmann operator (1.2); a particle of species i meets particles of species j at
+the rate n_j sigma_ij^(d-1) int dsigma (sigma.g)_+ averaged over the pair distribution, so the
+number of i-j collisions per unit volume and time is n_i n_j sigma_ij^(d-1) <beta_d g> / (1 +
+delta_ij) (the 1/2 for identical species).
+
+Backends: ``"numba"`` (default; majorant-frequency / no-time-counter method, one candidate pair
+at a time, deltamix._dsmc_kernels) and ``"numpy"`` (reference: vectorised Nanbu-Babovsky time
+steps; every particle gets one random partner per step and the pair collides with probability
+rate * dt / P(pair); same steady state, independent code path).
+"""
+from __future__ import annotations
+
+import json
+import math
+import os
+import tempfile
+import time as _time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+__all__ = [
+    "DSMCResult", "simulate_hss", "collision_rule", "save_result", "load_result",
+    "simulate_hss_cached", "default_relaxation", "QUANTITIES",
+]
+
+ALGORITHM_VERSION = "dsmc-1"
+
+# steady-state quantities reported (means and standard errors)
+QUANTITIES = ("T1_over_T2", "delta_star", "T_star", "gamma1", "gamma2", "T", "T1", "T2",
+              "a2_1", "a2_2", "collision_frequency", "collision_frequency_reduced")
+
+
+# ----------------------------------------------------------------------------- geometry
+def beta_d(d):
+    """int d sigma_hat Theta(sigma_hat.e)(sigma_hat.e) = pi^((d-1)/2)/Gamma((d+1)/2) (2 in d=2)."""
+    return math.pi ** ((d - 1) / 2) / math.gamma((d + 1) / 2)
+
+
+def sphere_area(d):
+    """Area S_d = 2 pi^(d/2)/Gamma(d/2) of the unit sphere in d dimensions."""
+    return 2 * math.pi ** (d / 2) / math.gamma(d / 2)
+
+
+# ----------------------------------------------------------------------------- collision rule
+def collision_rule(v1, v2, m1, m2, sigma_hat, alpha, delta):
+    """Post-collision velocities of the Delta-model, the direct form of Eqs. (1.3)-(1.4).
+
+    For an approaching pair (sigma_hat . g12 > 0, g12 = v1 - v2; not checked here):
+        v1' = v1 - mu_ji [(1 + alpha_ij)(sigma_hat.g12) + 2 Delta] sigma_hat,
+        v2' = v2 + mu_ij [(1 + alpha_ij)(sigma_hat.g12) + 2 Delta] sigma_hat,
+    mu_ij = m_i/(m_i + m_j). Vectorised: velocities (..., d), masses/alpha/delta broadcast over
+    the leading axes. Returns (v1', v2').
+    """
+    v1 = np.asarray(v1, dtype=float)
+    v2 = np.asarray(v2, dtype=float)
+    s = np.asarray(sigma_hat, dtype=float)
+    m1 = np.asarray(m1, dtype=float)[..., None]
+    m2 = np.asarray(m2, dtype=float)[..., None]
+    a = np.asarray(alpha, dtype=float)[..., None]
+    dl = np.asarray(delta, dtype=float)[..., None]
+    gn = np.sum(s * (v1 - v2), axis=-1, keepdims=True)
+    J = ((1 + a) * gn + 2 * dl) * s
+    return v1 - m2 / (m1 + m2) * J, v2 + m1 / (m1 + m2) * J
+
+
+# ----------------------------------------------------------------------------- result
+@dataclass
+class DSMCResult:
+    """Result of ``simulate_hss``.
+
+    ``means[q]``, ``stderrs[q]`` for q in QUANTITIES: mean over replicas of the per-replica
+    steady-state estimate and its standard error (std over replicas / sqrt(R); for R = 1 the
+    block estimate). ``block_stderrs[q]``: standard error from n_blocks contiguous time blocks
+    per replica, all R * n_blocks treated as independent (a consistency check of the replica
+    error; valid when a block is much longer than the correlation time). ``replica_values[q]``:
+    the R per-replica estimates. ``time_series``: "collisions_per_particle" (S,), and (R, S)
+    arrays "time", "T1", "T2", "T", "T1_over_T2", "a2_1", "a2_2" (instantaneous values at the
+    S sample points, the first at t = 0; the production part starts at index ``relax_index``).
+    ``params``: every input (as requested) and derived run setting. ``runtime_s`` is not
+    written to files (it is not reproducible).
+    """
+
+    params: dict
+    means: dict
+    stderrs: dict
+    block_stderrs: dict
+    replica_values: dict
+    n_collisions: int
+    n_candidates: int
+    collisions_by_type: dict
+    time_series: dict
+    relax_index: int
+    runtime_s: float = field(default=float("nan"), compare=False)
+
+    def __getattr__(self, name):
+        # convenience: res.T1_over_T2, res.delta_star, ... (means)
+        means = self.__dict__.get("means")
+        if means is not None and name in means:
+            return means[name]
+        raise AttributeError(name)
+
+    def err(self, name):
+        """Standard error of quantity ``name``."""
+        return self.stderrs[name]
+
+    def summary(self):
+        lines = [f"DSMC d={self.params['dim']} N={self.params['n_particles']} "
+                 f"R={self.params['n_replicas']} backend={self.params['backend']}"]
+        for q in ("T1_over_T2", "delta_star", "T_star", "a2_1", "a2_2"):
+            lines.append(f"  {q:12s} = {self.means[q]:.6g} +- {self.stderrs[q]:.2g}"
+                         f" (blocks: {self.block_stderrs[q]:.2g})")
+        return "\n".join(lines)
+
+    # serialisation ---------------------------------------------------------------------------
+    def to_dict(self):
+        return {
+            "format": "deltamix-dsmc-result",
+            "params": self.params,
+            "means": self.means,
+            "stderrs": self.stderrs,
+            "block_stderrs": self.block_stderrs,
+            "replica_values": self.replica_values,
+            "n_collisions": int(self.n_collisions),
+            "n_candidates": int(self.n_candidates),
+            "collisions_by_type": self.collisions_by_type,
+            "relax_index": int(self.relax_index),
+            "time_series": {k: np.asarray(v).tolist() for k, v in self.time_series.items()},
+        }
+
+    @classmethod
+    def from_dict(cls, d):
+        if d.get("format") != "deltamix-dsmc-result":
+            raise ValueError("not a deltamix DSMC result file")
+        return cls(params=d["params"], means=d["means"], stderrs=d["stderrs"],
+                   block_stderrs=d["block_stderrs"], replica_values=d["replica_values"],
+                   n_collisions=d["n_collisions"], n_candidates=d["n_candidates"],
+                   collisions_by_type=d["collisions_by_type"], relax_index=d["relax_index"],
+                   time_series={k: np.asarray(v, dtype=float) for k, v in d["time_series"].items()})
+
+
+def save_result(result: DSMCResult, path):
+    """Write ``result`` as JSON to ``path`` atomically (temporary file in the same directory,
+    then os.replace). Sorted keys, exact float repr, no timestamps: the same run gives the same
+    bytes."""
+    path = os.fspath(path)
+    dirname = os.path.dirname(os.path.abspath(path))
+    os.makedirs(dirname, exist_ok=True)
+    text = json.dumps(result.to_dict(), sort_keys=True, separators=(",", ":"))
+    fd, tmp = tempfile.mkstemp(prefix=".tmp-", suffix=".json", dir=dirname)
+    try:
+        with os.fdopen(fd, "w") as fh:
+            fh.write(text)
+            fh.write("\n")
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+    return path
+
+
+def load_result(path) -> DSMCResult:
+    with open(path) as fh:
+        return DSMCResult.from_dict(json.load(fh))
+
+
+# ----------------------------------------------------------------------------- parameters
+def _mixture(mass_ratio, diameter_ratio, x1, alpha11, alpha22, alpha12, dim):
+    from .parameters import Mixture
+    if isinstance(mass_ratio, Mixture):
+        mix = mass_ratio
+        if any(a is not None for a in (diameter_ratio, x1, alpha11, alpha22, alpha12)):
+            raise ValueError("pass either a Mixture or the six mixture parameters, not both")
+        if mix.shape not in ((), (1,)):
+            raise ValueError("mixture: simulate_hss needs a single mixture (scalar parameters)")
+        return mix
+    if any(a is None for a in (diameter_ratio, x1, alpha11, alpha22, alpha12)):
+        raise ValueError("mixture parameters: mass_ratio, diameter_ratio, x1, alpha11, alpha22, "
+                         "alpha12 are all required (or pass a Mixture)")
+    return Mixture(mass_ratio, diameter_ratio, x1, alpha11, alpha22, alpha12, dim=dim)
+
+
+def _f(x):
+    return float(np.asarray(x, dtype=float).reshape(-1)[0])
+
+
+def _theory_state(mix, delta):
+    """Maxwellian-theory HSS (n1): (Delta*, gamma1, gamma2); monocomponent fallback."""
+    try:
+        from .steady_state import solve_hss
+        ss = solve_hss(mix)
+        return _f(ss.delta_star), _f(ss.gamma1), _f(ss.gamma2)
+    except Exception:  # pragma: no cover - the fallback is only for a missing/failed solver
+        x1 = _f(mix.x1)
+        a = x1 * x1 * _f(mix.alpha11) + 2 * x1 * (1 - x1) * _f(mix.alpha12) + (1 - x1) ** 2 * _f(mix.alpha22)
+        return _delta_star_mono(a), 1.0, 1.0
+
+
+def _delta_star_mono(alpha):
+    """Zero of the monocomponent cooling rate (n2): [-sqrt(2pi) a + sqrt(2pi a^2 + 8(1-a^2))]/4."""
+    r = math.sqrt(2 * math.pi)
+    return (-r * alpha + math.sqrt(2 * math.pi * alpha**2 + 8 * (1 - alpha**2))) / 4
+
+
+def default_relaxation(delta_star, dim, alpha):
+    """Default relaxation length in collisions per particle: 8 / lambda_c, with
+    lambda_c = Delta* (4 Delta* + sqrt(2 pi) alpha) / (2 d) the linear relaxation rate of the
+    temperature per collision per particle of a monocomponent Maxwellian Delta-model gas
+    (from Eq. (n2): d Delta*/dt = Delta* zeta0*/2 linearised at its zero, divided by the collision
+    frequency d sqrt(2) cd nu); at least 20. See docs/dsmc.md."""
+    lam = delta_star * (4 * delta_star + math.sqrt(2 * math.pi) * alpha) / (2 * dim)
+    if not lam > 0:
+        return 200.0
+    return float(max(20.0, math.ceil(8.0 / lam)))
+
+
+def _check_pos_int(name, value, minimum):
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < minimum:
+        raise ValueError(f"{name} must be an integer >= {minimum}; got {value!r}")
+    return int(value)
+
+
+def _check_pos_float(name, value, allow_zero=False):
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a finite number {'>= 0' if allow_zero else '> 0'}; got {value!r}") from None
+    if not math.isfinite(x) or x < 0 or (x == 0 and not allow_zero):
+        raise ValueError(f"{name} must be a finite number {'>= 0' if allow_zero else '> 0'}; got {value!r}")
+    return x
+
+
+def _canonical(mass_ratio=None, diameter_ratio=None, x1=None, alpha11=None, alpha22=None,
+               alpha12=None, *, dim=2, n_particles=10_000, n_collisions_per_particle=200.0,
+               relax_collisions_per_particle=None, n_replicas=4, seed=0, delta=1.0,
+               sample_every=1.0, n_blocks=10, backend="numba", sigma_sampling="kernel",
+               initial="maxwellian", initial_temperature=None, progress=False, n_workers=1):
+    """Validated, JSON-serialisable dict of the parameters that determine a run's output."""
+    mix = _mixture(mass_ratio, diameter_ratio, x1, alpha11, alpha22, alpha12, dim)
+    d = mix.dim
+    N = _check_pos_int("n_particles", n_particles, 4)
+    N1 = int(round(_f(mix.x1) * N))
+    if N1 < 2 or N - N1 < 2:
+        raise ValueError(f"n_particles: round(x1 N) = {N1} and N - N1 = {N - N1} must both be >= 2")
+    delta = _check_pos_float("delta", delta, allow_zero=True)
+    ncpp = _check_pos_float("n_collisions_per_particle", n_collisions_per_particle)
+    if relax_collisions_per_particle is not None:
+        relax_collisions_per_particle = _check_pos_float(
+            "relax_collisions_per_particle", relax_collisions_per_particle, allow_zero=True)
+    R = _check_pos_int("n_replicas", n_replicas, 1)
+    seed = _check_pos_int("seed", seed, 0)
+    sample_every = _check_pos_float("sample_every", sample_every)
+    n_blocks = _check_pos_int("n_blocks", n_blocks, 2)
+    if backend not in ("numba", "numpy"):
+        raise ValueError(f"backend must be 'numba' or 'numpy'; got {backend!r}")
+    if sigma_sampling not in ("kernel", "uniform"):
+        raise ValueError(f"sigma_sampling must be 'kernel' or 'uniform'; got {sigma_sampling!r}")
+    if backend == "numpy":
+        sigma_sampling = "uniform"
+    if initial not in ("maxwellian", "shell"):
+        raise ValueError(f"initial must be 'maxwellian' or 'shell'; got {initial!r}")
+    if initial_temperature is not None:
+        initial_temperature = _check_pos_float("initial_temperature", initial_temperature)
+    _check_pos_int("n_workers", n_workers, 1)
+    p = {"algorithm": ALGORITHM_VERSION}
+    p.update({k: float(_f(v)) if k != "dim" else int(v) for k, v in mix.as_dict().items()})
+    p.update(dict(n_particles=N, n_collisions_per_particle=ncpp,
+                  relax_collisions_per_particle=relax_collisions_per_particle, n_replicas=R,
+                  seed=seed, delta=delta, sample_every=sample_every, n_blocks=n_blocks,
+                  backend=backend, sigma_sampling=sigma_sampling, initial=initial,
+                  initial_temperature=initial_temperature))
+    return p, mix
+
+
+# ----------------------------------------------------------------------------- setup
+def _setup(p, mix):
+    d = p["dim"]
+    N = p["n_particles"]
+    N1 = int(round(p["x1"] * N))
+    N2 = N - N1
+    mu = p["mass_ratio"]
+    masses = np.array([2 * mu / (1 + mu), 2 / (1 + mu)])
+    r = p["diameter_ratio"]
+    sig = np.array([2 * r / (1 + r), 2 / (1 + r), 1.0])          # sigma_11, sigma_22, sigma_12
+    alphas = np.array([p["alpha11"], p["alpha22"], p["alpha12"]])
+    delta = p["delta"]
+    if delta > 0:
+        ds_th, g1_th, g2_th = _theory_state(mix, delta)
+    else:
+        ds_th, g1_th, g2_th = 0.0, 1.0, 1.0
+    if p["initial_temperature"] is not None:
+        T0 = p["initial_temperature"]
+    elif delta > 0 and ds_th > 0:
+        T0 = 0.5 * delta**2 / ds_th**2                           # Delta* = Delta/sqrt(2T/mbar)
+    else:
+        T0 = 0.5
+    # initial partial temperatures: the theory's T1/T2 when T0 is the theory's, else T1 = T2
+    if p["initial_temperature"] is None and delta > 0:
+        Ti0 = np.array([g1_th * T0, g2_th * T0])
+    else:
+        Ti0 = np.array([T0, T0])
+    relax = p["relax_collisions_per_particle"]
+    if relax is None:
+        a_eff = (N1**2 * alphas[0] + N2**2 * alphas[1] + 2 * N1 * N2 * alphas[2]) / N**2
+        relax = default_relaxation(ds_th, d, a_eff) if delta > 0 else 0.0
+    K = beta_d(d) if p["sigma_sampling"] == "kernel" else sphere_area(d)
+    # rate prefactors P_t w_t sigma_t^(d-1) K (n = 1): like pairs N_i^2/(2N), unlike N1 N2/N
+    pref = np.array([N1**2 / (2 * N), N2**2 / (2 * N), N1 * N2 / N]) * sig ** (d - 1) * K
+    coll_per_sample = max(1, int(round(p["sample_every"] * N / 2)))
+    n_relax = int(math.ceil(relax / p["sample_every"])) if relax > 0 else 0
+    n_prod = max(p["n_blocks"], int(math.ceil(p["n_collisions_per_particle"] / p["sample_every"])))
+    n_prod = int(math.ceil(n_prod / p["n_blocks"]) * p["n_blocks"])  # whole blocks
+    return dict(d=d, N=N, N1=N1, N2=N2, masses=masses, sig=sig, alphas=alphas, delta=delta,
+                T0=T0, Ti0=Ti0, relax=relax, pref=pref, coll_per_sample=coll_per_sample,
+                n_relax=n_relax, n_prod=n_prod, theory=(ds_th, g1_th, g2_th))
+
+
+def _initial_velocities(rng, s, initial):
+    d, N1, N2 = s["d"], s["N1"], s["N2"]
+    v = np.empty((s["N"], d))
+    for sp, (a, b) in enumerate(((0, N1), (N1, N1 + N2))):
+        scale = math.sqrt(s["Ti0"][sp] / s["masses"][sp])
+        z = rng.standard_normal((b - a, d))
+        if initial == "shell":
+            z *= math.sqrt(d) / np.linalg.norm(z, axis=1, keepdims=True)
+        v[a:b] = scale * z
+    m = np.where(np.arange(s["N"]) < N1, s["masses"][0], s["masses"][1])
+    U = (m[:, None] * v).sum(0) / m.sum()
+    v -= U
+    return np.ascontiguousarray(v)
+
+
+# ----------------------------------------------------------------------------- backends
+def _moments_numpy(v, N1, masses, out_row):
+    from . import _dsmc_kernels as K
+    d = v.shape[1]
+    m = np.where(np.arange(v.shape[0]) < N1, masses[0], masses[1])
+    U = (m[:, None] * v).sum(0) / m.sum()
+    w = ((v - U) ** 2).sum(1)
+    out_row[K.COL_V2_1] = w[:N1].mean()
+    out_row[K.COL_V2_2] = w[N1:].mean()
+    out_row[K.COL_V4_1] = (w[:N1] ** 2).mean()
+    out_row[K.COL_V4_2] = (w[N1:] ** 2).mean()
+    out_row[K.COL_T1] = masses[0] * out_row[K.COL_V2_1] / d
+    out_row[K.COL_T2] = masses[1] * out_row[K.COL_V2_2] / d
+    out_row[K.COL_P] = np.linalg.norm((m[:, None] * v).sum(0))
+
+
+def _run_numpy(v, s, rng, state, out, n_samples):
+    """Reference backend: Nanbu-Babovsky time steps with random pairing.
+
+    Per step of length dt every particle is paired with one partner drawn uniformly among the
+    other N - 1 (random permutation; for odd N one particle sits out, P(pair) = 1/N). The pair
+    (k, l) of type t collides with sigma_hat uniform on the sphere with probability
+    p = rate_kl dt / P(pair), rate_kl = w_t sigma_t^(d-1) S_d (sigma_hat.g)_+; dt is chosen so
+    that p <= 1 with the bound gmax_t. The fixed point of the scheme is J[f] = 0, as for the
+    exact process."""
+    from . import _dsmc_kernels as K
+    N, d, N1 = s["N"], s["d"], s["N1"]
+    masses, alphas, delta, sig = s["masses"], s["alphas"], s["delta"], s["sig"]
+    Sd = sphere_area(d)
+    w = np.array([(1.0 / N) * s["N1"] / (s["N1"] - 1), (1.0 / N) * s["N2"] / (s["N2"] - 1), 1.0 / N])
+    qpair = (N - 1) if N % 2 == 0 else N
+    cpair = qpair * w * sig ** (d - 1) * Sd          # p = cpair[t] * gn_+ * dt
+    npair = N // 2
+    t, nacc, ncand = state[0], state[1], state[2]
+    by_type = state[3:6]
+    for i in range(n_samples):
+        target = nacc + s["coll_per_sample"]
+        while nacc < target:
+            sp2 = np.sqrt((v * v).sum(1))
+            vm = np.array([sp2[:N1].max(), sp2[N1:].max()])
+            gmax = np.array([2 * vm[0], 2 * vm[1], vm[0] + vm[1]])
+            dt = 1.0 / np.max(cpair * gmax)
+            perm = rng.permutation(N)
+            a = perm[0:2 * npair:2]
+            b = perm[1:2 * npair:2]
+            swap = (a >= N1) & (b < N1)                 # unlike pairs: species 1 first
+            a, b = np.where(swap, b, a), np.where(swap, a, b)
+            ta = a >= N1
+            tb = b >= N1
+            tp = np.where(ta == tb, ta.astype(int), 2)
+            if d == 2:
+                phi = 2 * np.pi * rng.random(npair)
+                sh = np.stack([np.cos(phi), np.sin(phi)], axis=1)
+            else:
+                sh = rng.standard_normal((npair, d))
+                sh /= np.linalg.norm(sh, axis=1, keepdims=True)
+            gn = ((v[a] - v[b]) * sh).sum(1)
+            p = cpair[tp] * np.maximum(gn, 0.0) * dt
+            acc = rng.random(npair) < p
+            ka, kb, kt, ks = a[acc], b[acc], tp[acc], sh[acc]
+            mk = masses[np.where(ka >= N1, 1, 0)]
+            ml = masses[np.where(kb >= N1, 1, 0)]
+            v[ka], v[kb] = collision_rule(v[ka], v[kb], mk, ml, ks, alphas[kt], delta)
+            t += dt
+            ncand += npair
+            nacc += int(acc.sum())
+            by_type += np.bincount(kt, minlength=3)
+        out[i, K.COL_COLL] = nacc
+        out[i, K.COL_TIME] = t
+        _moments_numpy(v, N1, masses, out[i])
+    state[0], state[1], state[2] = t, nacc, ncand
+
+
+def _run_replica(p, s, seedseq, progress_cb=None):
+    """One replica: returns (samples array (S, N_COLS), state)."""
+    from . import _dsmc_kernels as K
+    ss_init, ss_dyn = seedseq.spawn(2)
+    v = _initial_velocities(np.random.Generator(np.random.PCG64(ss_init)), s, p["initial"])
+    S = 1 + s["n_relax"] + s["n_prod"]
+    out = np.zeros((S, K.N_COLS))
+    K.moments(v, s["N1"], s["masses"], out[0])
+    state = np.zeros(6)
+    if p["backend"] == "numba":
+        rng = ss_dyn.generate_state(4, np.uint64)
+        mode = K.MODE_KERNEL if p["sigma_sampling"] == "kernel" else K.MODE_UNIFORM
+    else:
+        rng = np.random.Generator(np.random.PCG64(ss_dyn))
+    chunk = max(1, int(2e7 // max(1, s["coll_per_sample"])))   # ~1-2 s of work per call
+    i = 1
+    while i < S:
+        n = min(chunk, S - i)
+        if p["backend"] == "numba":
+            K.run(v, s["N1"], s["masses"], s["alphas"], s["delta"], s["pref"], mode, n,
+                  s["coll_per_sample"], rng, state, out[i:i + n])
+        else:
+            _run_numpy(v, s, rng, state, out[i:i + n], n)
+        i += n
+        if progress_cb is not None:
+            progress_cb(n * s["coll_per_sample"])
+    return out, state
+
+
+# ----------------------------------------------------------------------------- estimators
+def _estimates(out, start, stop, s):
+    """Steady-state estimates from samples start+1..stop of one replica (time averages over
+    those rows; the collision frequency from the counts and times between rows start and stop)."""
+    from . import _dsmc_kernels as K
+    rows = out[start + 1:stop + 1]
+    d = s["d"]
+    x1 = s["N1"] / s["N"]
+    T1 = rows[:, K.COL_T1].mean()
+    T2 = rows[:, K.COL_T2].mean()
+    T = x1 * T1 + (1 - x1) * T2
+    v21, v22 = rows[:, K.COL_V2_1].mean(), rows[:, K.COL_V2_2].mean()
+    v41, v42 = rows[:, K.COL_V4_1].mean(), rows[:, K.COL_V4_2].mean()
+    delta = s["delta"]
+    ds = delta / math.sqrt(2 * T)              # mbar = 1
+    dcoll = out[stop, K.COL_COLL] - out[start, K.COL_COLL]
+    dtime = out[stop, K.COL_TIME] - out[start, K.COL_TIME]
+    nu = 2 * dcoll / (s["N"] * dtime) if dtime > 0 else float("nan")
+    return {
+        "T1_over_T2": T1 / T2, "delta_star": ds,
+        "T_star": (2 * T / delta**2) if delta > 0 else float("inf"),
+        "gamma1": T1 / T, "gamma2": T2 / T, "T": T, "T1": T1, "T2": T2,
+        "a2_1": d / (d + 2) * v41 / v21**2 - 1, "a2_2": d / (d + 2) * v42 / v22**2 - 1,
+        "collision_frequency": nu, "collision_frequency_reduced": nu / math.sqrt(2 * T),
+    }
+
+
+def _mean_se(vals):
+    vals = np.asarray(vals, dtype=float)
+    m = float(vals.mean())
+    se = float(vals.std(ddof=1) / math.sqrt(len(vals))) if len(vals) > 1 else float("nan")
+    return m, se
+
+
+# ----------------------------------------------------------------------------- driver
+def simulate_hss(mass_ratio, diameter_ratio=None, x1=None, alpha11=None, alpha22=None,
+                 alpha12=None, *, dim=2, n_particles=10_000, n_collisions_per_particle=200.0,
+                 relax_collisions_per_particle=None, n_replicas=4, seed=0, delta=1.0,
+                 sample_every=1.0, n_blocks=10, backend="numba", sigma_sampling="kernel",
+                 initial="maxwellian", initial_temperature=None, progress=False,
+                 n_workers=1) -> DSMCResult:
+    """DSMC of the homogeneous Delta-model mixture, Eqs. (1.1)-(1.4) with g = 0; measures the
+    HSS that Eq. (n1) (with the Maxwellian rates 1.29.2) approximates.
+
+    Parameters
+    ----------
+    mass_ratio, diameter_ratio, x1, alpha11, alpha22, alpha12 : the mixture (m1/m2,
+        sigma1/sigma2, mole fraction, restitution coefficients), or a single
+        ``deltamix.parameters.Mixture`` as first argument (then ``dim`` is taken from it).
+    n_particles : N; N1 = round(x1 N) particles of species 1 (the realised x1 = N1/N is used
+        in the estimators).
+    n_collisions_per_particle : length of the production (measurement) part, in collisions per
+        particle (2 x accepted collisions / N); rounded up to whole samples and blocks.
+    relax_collisions_per_particle : discarded relaxation part; None -> ``default_relaxation``.
+    n_replicas, seed : independent replicas from ``numpy.random.SeedSequence(seed).spawn``.
+    delta : Delta in units of v0 (>= 0; Delta = 0 is the inelastic hard-sphere gas).
+    sample_every : collisions per particle between samples of T_i and <V^4>_i.
+    n_blocks : time blocks per replica for the block-average error estimate.
+    backend : "numba" (fast) or "numpy" (reference, sigma_hat uniform, time-stepped).
+    sigma_sampling : "kernel" (sigma_hat drawn from (sigma_hat.g)_+, acceptance |g|/gmax) or
+        "uniform" (sigma_hat uniform on the sphere, acceptance (sigma_hat.g)_+/gmax); same process.
+    initial : "maxwellian" or "shell" (all speeds of a species equal; a2 = -2/(d+2)).
+    initial_temperature : T(0) in mbar v0^2; None -> the Maxwellian-theory HSS temperature
+        (deltamix.steady_state.solve_hss, with its T1/T2), or T = 1/2 if delta = 0.
+    progress : tqdm progress bar. n_workers : replicas run in parallel threads (no effect on
+        the results).
+
+    Returns a ``DSMCResult``; the output is a deterministic function of the parameters.
+    """
+    p, mix = _canonical(mass_ratio, diameter_ratio, x1, alpha11, alpha22, alpha12, dim=dim,
+                        n_particles=n_particles, n_collisions_per_particle=n_collisions_per_particle,
+                        relax_collisions_per_particle=relax_collisions_per_particle,
+                        n_replicas=n_replicas, seed=seed, delta=delta, sample_every=sample_every,
+                        n_blocks=n_blocks, backend=backend, sigma_sampling=sigma_sampling,
+                        initial=initial, initial_temperature=initial_temperature,
+                        n_workers=n_workers)
+    from . import _dsmc_kernels as K
+    t_start = _time.perf_counter()
+    s = _setup(p, mix)
+    R = p["n_replicas"]
+    children = np.random.SeedSequence(p["seed"]).spawn(R)
+    S = 1 + s["n_relax"] + s["n_prod"]
+
+    bar = None
+    cb = None
+    if progress:
+        from tqdm.auto import tqdm
+        import threading
+        lock = threading.Lock()
+        bar = tqdm(total=R * (S - 1) * s["coll_per_sample"], unit="coll", unit_scale=True,
+                   desc="DSMC")
+
+        def cb(n):
+            with lock:
+                bar.update(n)
+    try:
+        if n_workers > 1 and R > 1:
+            from concurrent.futures import ThreadPoolExecutor
+            with ThreadPoolExecutor(max_workers=min(n_workers, R)) as ex:
+                runs = list(ex.map(lambda c: _run_replica(p, s, c, cb), children))
+        else:
+            runs = [_run_replica(p, s, c, cb) for c in children]
+    finally:
+        if bar is not None:
+            bar.close()
+
+    r0 = s["n_relax"]
+    per_rep = [_estimates(out, r0, S - 1, s) for out, _ in runs]
+    blocks = []
+    L = s["n_prod"] // p["n_blocks"]
+    for out, _ in runs:
+        for b in range(p["n_blocks"]):
+            blocks.append(_estimates(out, r0 + b * L, r0 + (b + 1) * L, s))
+    means, stderrs, bse, repv = {}, {}, {}, {}
+    for q in QUANTITIES:
+        vals = [e[q] for e in per_rep]
+        m, se = _mean_se(vals)
+        bm, bs = _mean_se([e[q] for e in blocks])
+        means[q] = m
+        stderrs[q] = se if R > 1 else bs
+        bse[q] = bs
+        repv[q] = [float(x) for x in vals]
+    ts = {
+        "collisions_per_particle": 2 * runs[0][0][:, K.COL_COLL] / s["N"],
+        "time": np.array([o[:, K.COL_TIME] for o, _ in runs]),
+        "T1": np.array([o[:, K.COL_T1] for o, _ in runs]),
+        "T2": np.array([o[:, K.COL_T2] for o, _ in runs]),
+    }
+    x1r = s["N1"] / s["N"]
+    ts["T"] = x1r * ts["T1"] + (1 - x1r) * ts["T2"]
+    ts["T1_over_T2"] = ts["T1"] / ts["T2"]
+    d = s["d"]
+    ts["a2_1"] = np.array([d / (d + 2) * o[:, K.COL_V4_1] / o[:, K.COL_V2_1] ** 2 - 1 for o, _ in runs])
+    ts["a2_2"] = np.array([d / (d + 2) * o[:, K.COL_V4_2] / o[:, K.COL_V2_2] ** 2 - 1 for o, _ in runs])
+    ts["momentum"] = np.array([o[:, K.COL_P] for o, _ in runs])
+    ncoll = int(sum(st[1] for _, st in runs))
+    ncand = int(sum(st[2] for _, st in runs))
+    by_type = {"11": int(sum(st[3] for _, st in runs)), "22": int(sum(st[4] for _, st in runs)),
+               "12": int(sum(st[5] for _, st in runs))}
+    derived = dict(N1=s["N1"], N2=s["N2"], x1_realised=x1r, masses=s["masses"].tolist(),
+                   sigmas=s["sig"].tolist(), initial_temperature_used=s["T0"],
+                   initial_partial_temperatures=s["Ti0"].tolist(),
+                   relax_collisions_per_particle_used=s["relax"],
+                   collisions_per_sample=s["coll_per_sample"], n_relax_samples=s["n_relax"],
+                   n_production_samples=s["n_prod"],
+                   theory_delta_star=s["theory"][0], theory_T1_over_T2=s["theory"][1] / s["theory"][2])
+    params = dict(p)
+    params["derived"] = derived
+    return DSMCResult(params=params, means=means, stderrs=stderrs, block_stderrs=bse,
+                      replica_values=repv, n_collisions=ncoll, n_candidates=ncand,
+                      collisions_by_type=by_type, time_series=ts, relax_index=r0,
+                      runtime_s=_time.perf_counter() - t_start)
+
+
+def simulate_hss_cached(path, *args, **kwargs) -> DSMCResult:
+    """``simulate_hss(*args, **kwargs)``, unless ``path`` holds a result with the same
+    parameters (then it is loaded). The result is written to ``path`` atomically."""
+    p, _ = _canonical(*args, **kwargs)
+    if os.path.exists(path):
+        try:
+            old = load_result(path)
+        except (ValueError, KeyError, json.JSONDecodeError):
+            old = None
+        if old is not None:
+            req = {k: v for k, v in old.params.items() if k != "derived"}
+            if req == json.loads(json.dumps(p)):
+                return old
+    res = simulate_hss(*args, **kwargs)
+    save_result(res, path)
+    return res
