@@ -33,7 +33,8 @@ from . import _backend as B
 from .cooling import species_pairs
 
 __all__ = ["xi_coefficients", "xi_coefficients_printed", "omega_matrix", "omega_coefficients",
-           "first_order_coefficients", "zeta_U", "weak_form_monte_carlo", "VARIANTS"]
+           "first_order_coefficients", "zeta_U", "weak_form_monte_carlo", "zeta_U_linear_response",
+           "VARIANTS"]
 
 VARIANTS = ("derived", "printed", "corrected")
 
@@ -239,3 +240,44 @@ def weak_form_monte_carlo(mix, gamma1, gamma2, delta_star, n_samples=200_000, se
     xi = tuple(x[1] * dQ[(1, k)][0] + x[2] * dQ[(2, k)][0] for k in (1, 2))
     xi_err = tuple(np.hypot(x[1] * dQ[(1, k)][1], x[2] * dQ[(2, k)][1]) for k in (1, 2))
     return {"gz": tuple(gz), "omega": (omega, omega_err), "xi": (xi, xi_err)}
+
+
+def zeta_U_linear_response(mix, gamma1, delta_star, dps=30):
+    """zeta_U from the linear response of the homogeneous two-temperature Maxwellian dynamics
+    to a uniform dilatation (independent of Eqs. (a7)-(a10); docs/zeta_U.md, Sec. 7).
+
+    With s the time in units of 1/nu and eps = div U / nu held fixed, the moment equations of
+    Maxwellians at T_i = gamma_i T (Eq. 1.29.2, gamma2 = (1 - x1 gamma1)/x2) are
+        d gamma1/ds = gamma1 (zeta* - zeta1*),   d Delta*/ds = (Delta*/2) (zeta* + 2 eps/d),
+    zeta* = x1 gamma1 zeta1* + x2 gamma2 zeta2*. Their steady point moves by O(eps); the cooling rate
+    there minus zeta0*(Delta*) on the eps = 0 normal solution (the slow eigendirection at the HSS)
+    is zeta_U eps. Computed with mpmath at ``dps`` digits (scalar mixture; gamma1, delta_star
+    are a starting guess for the HSS, refined here). Returns (zeta_U, dgamma1_ddelta, eigenvalues).
+    """
+    import mpmath
+    from .cooling import partial_cooling_rates
+    with mpmath.workdps(dps):
+        mm = mix if mix.is_mp else mix.to_mp()
+        x1, x2, d = mm.x1, mm.x2, mm.dim
+
+        def flow(g1, D):
+            g2 = (1 - x1 * g1) / x2
+            z1, z2 = partial_cooling_rates(mm, g1, g2, D)
+            z = x1 * g1 * z1 + x2 * g2 * z2
+            return (g1 * (z - z1), D / 2 * z), z
+
+        sol = mpmath.findroot(lambda a, b: flow(a, b)[0], (mpmath.mpf(gamma1), mpmath.mpf(delta_star)))
+        g1s, Ds = sol[0], sol[1]
+        J = mpmath.matrix(2, 2)
+        for r in range(2):
+            J[r, 0] = mpmath.diff(lambda a: flow(a, Ds)[0][r], g1s)
+            J[r, 1] = mpmath.diff(lambda b: flow(g1s, b)[0][r], Ds)
+        E, ER = mpmath.eig(J)
+        k = 0 if abs(E[0]) < abs(E[1]) else 1                    # slow (hydrodynamic) direction
+        slope = ER[0, k] / ER[1, k]
+        dy = -mpmath.lu_solve(J, mpmath.matrix([0, Ds / d]))      # steady shift per unit eps
+        zg = mpmath.diff(lambda a: flow(a, Ds)[1], g1s)
+        zD = mpmath.diff(lambda b: flow(g1s, b)[1], Ds)
+        zeta_forced = zg * dy[0] + zD * dy[1]                    # = -2/d exactly
+        zeta_normal = (zD + slope * zg) * dy[1]
+        return +(zeta_forced - zeta_normal), +slope, (+E[0], +E[1])
