@@ -87,9 +87,6 @@ def part_C():
     for name, mix in POINTS.items():
         g1, g2, D, gp = hss_point(mix)
         zl, slope, E = zeta_U_linear_response(mix, g1, D, dps=30)
-        mpmath.mp.dps = 30
-        mm = mix.to_mp()
-        G1 = mpmath.findroot(lambda a: a - a, mpmath.mpf(g1)) if False else None
         c = first_order_coefficients(mix, g1, g2, D, gp)
         zp = zeta_U(mix, g1, g2, D, gp, variant="printed")
         rm = relabel(mix)
