@@ -80,12 +80,14 @@ def collision_rule(v1, v2, m1, m2, sigma_hat, alpha, delta):
 class DSMCResult:
     """Result of ``simulate_hss``.
 
-    ``means[q]``, ``stderrs[q]`` for q in QUANTITIES: mean over replicas of the per-replica
-    steady-state estimate and its standard error (std over replicas / sqrt(R); for R = 1 the
-    block estimate). ``block_stderrs[q]``: standard error from n_blocks contiguous time blocks
-    per replica, all R * n_blocks treated as independent (a consistency check of the replica
-    error; valid when a block is much longer than the correlation time). ``replica_values[q]``:
-    the R per-replica estimates. ``time_series``: "collisions_per_particle" (S,), and (R, S)
+    ``means[q]`` for q in QUANTITIES: mean over replicas of the per-replica steady-state
+    estimate (time averages over the production samples; ratios are taken of the averages).
+    ``stderrs[q]``: its standard error by batch means pooled over replicas: each replica's
+    production is cut into B contiguous blocks, B = min(n_blocks, production / (10 tau_int[q])),
+    tau_int the integrated autocorrelation time (in samples) of the instantaneous series of q,
+    and SE = std(all R*B block estimates)/sqrt(R*B) (= ``block_stderrs``; with B = 1 it is the
+    plain replica error). ``replica_stderrs[q]``: std over the R replicas / sqrt(R) (unbiased
+    but noisy for few replicas). ``replica_values[q]``: the R per-replica estimates. ``time_series``: "collisions_per_particle" (S,), and (R, S)
     arrays "time", "T1", "T2", "T", "T1_over_T2", "a2_1", "a2_2" (instantaneous values at the
     S sample points, the first at t = 0; the production part starts at index ``relax_index``).
     ``params``: every input (as requested) and derived run setting. ``runtime_s`` is not
@@ -96,6 +98,9 @@ class DSMCResult:
     means: dict
     stderrs: dict
     block_stderrs: dict
+    replica_stderrs: dict
+    tau_int: dict
+    blocks_per_replica: dict
     replica_values: dict
     n_collisions: int
     n_candidates: int
@@ -120,7 +125,8 @@ class DSMCResult:
                  f"R={self.params['n_replicas']} backend={self.params['backend']}"]
         for q in ("T1_over_T2", "delta_star", "T_star", "a2_1", "a2_2"):
             lines.append(f"  {q:12s} = {self.means[q]:.6g} +- {self.stderrs[q]:.2g}"
-                         f" (blocks: {self.block_stderrs[q]:.2g})")
+                         f" (replicas: {self.replica_stderrs[q]:.2g}; tau_int "
+                         f"{self.tau_int[q]:.3g} samples, {self.blocks_per_replica[q]} blocks/replica)")
         return "\n".join(lines)
 
     # serialisation ---------------------------------------------------------------------------
@@ -131,6 +137,9 @@ class DSMCResult:
             "means": self.means,
             "stderrs": self.stderrs,
             "block_stderrs": self.block_stderrs,
+            "replica_stderrs": self.replica_stderrs,
+            "tau_int": self.tau_int,
+            "blocks_per_replica": self.blocks_per_replica,
             "replica_values": self.replica_values,
             "n_collisions": int(self.n_collisions),
             "n_candidates": int(self.n_candidates),
@@ -144,7 +153,9 @@ class DSMCResult:
         if d.get("format") != "deltamix-dsmc-result":
             raise ValueError("not a deltamix DSMC result file")
         return cls(params=d["params"], means=d["means"], stderrs=d["stderrs"],
-                   block_stderrs=d["block_stderrs"], replica_values=d["replica_values"],
+                   block_stderrs=d["block_stderrs"], replica_stderrs=d["replica_stderrs"],
+                   tau_int=d["tau_int"], blocks_per_replica=d["blocks_per_replica"],
+                   replica_values=d["replica_values"],
                    n_collisions=d["n_collisions"], n_candidates=d["n_candidates"],
                    collisions_by_type=d["collisions_by_type"], relax_index=d["relax_index"],
                    time_series={k: np.asarray(v, dtype=float) for k, v in d["time_series"].items()})
@@ -264,7 +275,7 @@ def _canonical(mass_ratio=None, diameter_ratio=None, x1=None, alpha11=None, alph
     R = _check_pos_int("n_replicas", n_replicas, 1)
     seed = _check_pos_int("seed", seed, 0)
     sample_every = _check_pos_float("sample_every", sample_every)
-    n_blocks = _check_pos_int("n_blocks", n_blocks, 2)
+    n_blocks = _check_pos_int("n_blocks", n_blocks, 1)
     if backend not in ("numba", "numpy"):
         raise ValueError(f"backend must be 'numba' or 'numpy'; got {backend!r}")
     if sigma_sampling not in ("kernel", "uniform"):
@@ -322,8 +333,7 @@ def _setup(p, mix):
     pref = np.array([N1**2 / (2 * N), N2**2 / (2 * N), N1 * N2 / N]) * sig ** (d - 1) * K
     coll_per_sample = max(1, int(round(p["sample_every"] * N / 2)))
     n_relax = int(math.ceil(relax / p["sample_every"])) if relax > 0 else 0
-    n_prod = max(p["n_blocks"], int(math.ceil(p["n_collisions_per_particle"] / p["sample_every"])))
-    n_prod = int(math.ceil(n_prod / p["n_blocks"]) * p["n_blocks"])  # whole blocks
+    n_prod = max(4, int(math.ceil(p["n_collisions_per_particle"] / p["sample_every"] - 1e-9)))
     return dict(d=d, N=N, N1=N1, N2=N2, masses=masses, sig=sig, alphas=alphas, delta=delta,
                 T0=T0, Ti0=Ti0, relax=relax, pref=pref, coll_per_sample=coll_per_sample,
                 n_relax=n_relax, n_prod=n_prod, theory=(ds_th, g1_th, g2_th))
@@ -475,9 +485,57 @@ def _estimates(out, start, stop, s):
 
 def _mean_se(vals):
     vals = np.asarray(vals, dtype=float)
+    if not np.all(np.isfinite(vals)):          # e.g. T* = inf when Delta = 0
+        return float(vals.mean()), float("nan")
     m = float(vals.mean())
     se = float(vals.std(ddof=1) / math.sqrt(len(vals))) if len(vals) > 1 else float("nan")
     return m, se
+
+
+# instantaneous series whose autocorrelation sets the block length of each quantity
+_TAU_SERIES = {"T1_over_T2": "T1_over_T2", "delta_star": "T", "T_star": "T", "gamma1": "T1_over_T2",
+               "gamma2": "T1_over_T2", "T": "T", "T1": "T1", "T2": "T2", "a2_1": "a2_1",
+               "a2_2": "a2_2", "collision_frequency": "T", "collision_frequency_reduced": "a2_1"}
+
+
+def integrated_autocorrelation_time(x, c=5.0):
+    """Integrated autocorrelation time (in samples) of the rows of ``x`` (replicas x samples):
+    tau = 1 + 2 sum_{k=1}^{W} rho(k), rho the replica-averaged normalised autocorrelation, W the
+    smallest window with W >= c tau(W) (Sokal's automatic windowing)."""
+    x = np.atleast_2d(np.asarray(x, dtype=float))
+    n = x.shape[1]
+    if n < 4 or not np.all(np.isfinite(x)):
+        return 1.0
+    y = x - x.mean(axis=1, keepdims=True)
+    f = np.fft.rfft(y, n=2 * n, axis=1)
+    acf = np.fft.irfft(f * np.conj(f), axis=1)[:, :n].mean(axis=0)
+    if acf[0] <= 0:
+        return 1.0
+    rho = acf / acf[0]
+    tau = 1.0
+    for W in range(1, n):
+        tau = 1.0 + 2.0 * rho[1:W + 1].sum()
+        if W >= c * tau:
+            break
+    return float(max(tau, 1.0))
+
+
+def _time_series(runs, s):
+    from . import _dsmc_kernels as K
+    ts = {
+        "collisions_per_particle": 2 * runs[0][0][:, K.COL_COLL] / s["N"],
+        "time": np.array([o[:, K.COL_TIME] for o, _ in runs]),
+        "T1": np.array([o[:, K.COL_T1] for o, _ in runs]),
+        "T2": np.array([o[:, K.COL_T2] for o, _ in runs]),
+    }
+    x1r = s["N1"] / s["N"]
+    ts["T"] = x1r * ts["T1"] + (1 - x1r) * ts["T2"]
+    ts["T1_over_T2"] = ts["T1"] / ts["T2"]
+    d = s["d"]
+    ts["a2_1"] = np.array([d / (d + 2) * o[:, K.COL_V4_1] / o[:, K.COL_V2_1] ** 2 - 1 for o, _ in runs])
+    ts["a2_2"] = np.array([d / (d + 2) * o[:, K.COL_V4_2] / o[:, K.COL_V2_2] ** 2 - 1 for o, _ in runs])
+    ts["momentum"] = np.array([o[:, K.COL_P] for o, _ in runs])
+    return ts
 
 
 # ----------------------------------------------------------------------------- driver
@@ -498,12 +556,13 @@ def simulate_hss(mass_ratio, diameter_ratio=None, x1=None, alpha11=None, alpha22
     n_particles : N; N1 = round(x1 N) particles of species 1 (the realised x1 = N1/N is used
         in the estimators).
     n_collisions_per_particle : length of the production (measurement) part, in collisions per
-        particle (2 x accepted collisions / N); rounded up to whole samples and blocks.
+        particle (2 x accepted collisions / N); rounded up to whole samples.
     relax_collisions_per_particle : discarded relaxation part; None -> ``default_relaxation``.
     n_replicas, seed : independent replicas from ``numpy.random.SeedSequence(seed).spawn``.
     delta : Delta in units of v0 (>= 0; Delta = 0 is the inelastic hard-sphere gas).
     sample_every : collisions per particle between samples of T_i and <V^4>_i.
-    n_blocks : time blocks per replica for the block-average error estimate.
+    n_blocks : maximum number of time blocks per replica in the batch-means standard error
+        (fewer when the autocorrelation time is long; see DSMCResult).
     backend : "numba" (fast) or "numpy" (reference, sigma_hat uniform, time-stepped).
     sigma_sampling : "kernel" (sigma_hat drawn from (sigma_hat.g)_+, acceptance |g|/gmax) or
         "uniform" (sigma_hat uniform on the sphere, acceptance (sigma_hat.g)_+/gmax); same process.
@@ -553,39 +612,33 @@ def simulate_hss(mass_ratio, diameter_ratio=None, x1=None, alpha11=None, alpha22
             bar.close()
 
     r0 = s["n_relax"]
+    ts = _time_series(runs, s)
+    means, stderrs, rse, bse, repv, taus, nbl = {}, {}, {}, {}, {}, {}, {}
     per_rep = [_estimates(out, r0, S - 1, s) for out, _ in runs]
-    blocks = []
-    L = s["n_prod"] // p["n_blocks"]
-    for out, _ in runs:
-        for b in range(p["n_blocks"]):
-            blocks.append(_estimates(out, r0 + b * L, r0 + (b + 1) * L, s))
-    means, stderrs, bse, repv = {}, {}, {}, {}
     for q in QUANTITIES:
         vals = [e[q] for e in per_rep]
         m, se = _mean_se(vals)
-        bm, bs = _mean_se([e[q] for e in blocks])
         means[q] = m
-        stderrs[q] = se if R > 1 else bs
-        bse[q] = bs
+        rse[q] = se
         repv[q] = [float(x) for x in vals]
-    ts = {
-        "collisions_per_particle": 2 * runs[0][0][:, K.COL_COLL] / s["N"],
-        "time": np.array([o[:, K.COL_TIME] for o, _ in runs]),
-        "T1": np.array([o[:, K.COL_T1] for o, _ in runs]),
-        "T2": np.array([o[:, K.COL_T2] for o, _ in runs]),
-    }
-    x1r = s["N1"] / s["N"]
-    ts["T"] = x1r * ts["T1"] + (1 - x1r) * ts["T2"]
-    ts["T1_over_T2"] = ts["T1"] / ts["T2"]
-    d = s["d"]
-    ts["a2_1"] = np.array([d / (d + 2) * o[:, K.COL_V4_1] / o[:, K.COL_V2_1] ** 2 - 1 for o, _ in runs])
-    ts["a2_2"] = np.array([d / (d + 2) * o[:, K.COL_V4_2] / o[:, K.COL_V2_2] ** 2 - 1 for o, _ in runs])
-    ts["momentum"] = np.array([o[:, K.COL_P] for o, _ in runs])
+        # batch means: blocks of >= 10 integrated autocorrelation times of the instantaneous
+        # series of q (or of the quantity it is a function of), pooled over replicas
+        series = ts[_TAU_SERIES[q]][:, r0 + 1:]
+        tau = integrated_autocorrelation_time(series)
+        B = int(min(p["n_blocks"], max(1, s["n_prod"] // max(1.0, 10 * tau))))
+        L = s["n_prod"] // B
+        blocks = [_estimates(out, r0 + b * L, r0 + (b + 1) * L, s)[q]
+                  for out, _ in runs for b in range(B)]
+        bm, bs = _mean_se(blocks)
+        bse[q] = bs
+        taus[q] = float(tau)
+        nbl[q] = B
+        stderrs[q] = bs if R * B > 1 else float("nan")
     ncoll = int(sum(st[1] for _, st in runs))
     ncand = int(sum(st[2] for _, st in runs))
     by_type = {"11": int(sum(st[3] for _, st in runs)), "22": int(sum(st[4] for _, st in runs)),
                "12": int(sum(st[5] for _, st in runs))}
-    derived = dict(N1=s["N1"], N2=s["N2"], x1_realised=x1r, masses=s["masses"].tolist(),
+    derived = dict(N1=s["N1"], N2=s["N2"], x1_realised=s["N1"] / s["N"], masses=s["masses"].tolist(),
                    sigmas=s["sig"].tolist(), initial_temperature_used=s["T0"],
                    initial_partial_temperatures=s["Ti0"].tolist(),
                    relax_collisions_per_particle_used=s["relax"],
@@ -595,6 +648,7 @@ def simulate_hss(mass_ratio, diameter_ratio=None, x1=None, alpha11=None, alpha22
     params = dict(p)
     params["derived"] = derived
     return DSMCResult(params=params, means=means, stderrs=stderrs, block_stderrs=bse,
+                      replica_stderrs=rse, tau_int=taus, blocks_per_replica=nbl,
                       replica_values=repv, n_collisions=ncoll, n_candidates=ncand,
                       collisions_by_type=by_type, time_series=ts, relax_index=r0,
                       runtime_s=_time.perf_counter() - t_start)
