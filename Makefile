@@ -92,7 +92,8 @@ test: venv
 
 lab: venv $(KERNEL_JSON)
 	@echo "==> JupyterLab on notebooks/ with kernel '$(KERNEL_NAME)' (Ctrl-C to stop)"
-	$(VENV)/bin/jupyter lab --notebook-dir=notebooks --MappingKernelManager.default_kernel_name=$(KERNEL_NAME) $(LAB_ARGS)
+	$(VENV)/bin/jupyter lab --notebook-dir=notebooks --MappingKernelManager.default_kernel_name=$(KERNEL_NAME) \
+	  $$( [ "$$(id -u)" = 0 ] && echo --allow-root ) $(LAB_ARGS)
 
 report: venv
 	@test -f Snakefile || { echo "ERROR: no Snakefile at the repository root" >&2; exit 1; }
@@ -107,9 +108,13 @@ lock: $(REQS)
 	  rm -rf $(UV_VENV); $(PYTHON) -m venv $(UV_VENV); \
 	  $(UV_VENV)/bin/python -m pip install --disable-pip-version-check --progress-bar off -q uv==$(UV_VERSION); \
 	fi
-	@echo "==> uv $(LOCK_CMD)"
+	@echo "==> uv $(LOCK_CMD)   (existing pins are kept where allowed; delete $(LOCK) first to re-resolve everything)"
+	@if [ -f $(LOCK) ]; then cp -p $(LOCK) $(LOCK).prev; fi
 	$(UV) $(LOCK_CMD)
-	@echo "==> $(LOCK) regenerated; 'make venv' will now rebuild $(VENV)"
+	@if [ -f $(LOCK).prev ] && cmp -s $(LOCK) $(LOCK).prev; then \
+	  touch -r $(LOCK).prev $(LOCK); echo "==> $(LOCK) unchanged (mtime kept, .venv stays valid)"; \
+	else echo "==> $(LOCK) changed; the next 'make venv' rebuilds $(VENV) from scratch"; fi
+	@rm -f $(LOCK).prev
 
 clean:
 	@echo "==> removing results/ and .snakemake/ (figures/ is kept)"
