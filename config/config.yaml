@@ -3,18 +3,25 @@
 #   outputs:   files the notebook writes, relative to figures/ (provenance is added)
 #   params:    papermill parameters, injected as `-p name value` (values are YAML)
 #   resources: threads / mem_mb / runtime (minutes), used by the SLURM profile
-# Mixture convention used by every entry below (d = 2 throughout):
-#   mass_ratio = m1/m2, diameter_ratio = sigma1/sigma2, x1 = mole fraction of species 1;
-#   without `alpha22`: all alpha_ij = alpha (common coefficient of restitution);
-#   with `alpha22`:    alpha11 = alpha, alpha12 = (alpha + alpha22)/2 (Fig. 1(c), Fig. 3).
+# Mixtures (d = 2 throughout) use the names of deltamix.segregation.mixture_grid:
+#   mass_ratio = m1/m2, diameter_ratio = sigma1/sigma2, x1 = mole fraction of species 1,
+#   alpha (all alpha_ij equal) or alpha11, alpha22, alpha12; alpha12_rule: mean sets
+#   alpha12 = (alpha11 + alpha22)/2 (Figs. 1(c) and 3). A mixture swept in alpha is
+#   {fixed: {...}, alpha: <name of the swept coefficient>, alpha12_rule: <rule or absent>}.
 # `targets` lists the entries `snakemake` (rule all) builds; an entry enters it when its
 # notebook runs against the library. The end-to-end test checks every output of every target.
 
 targets:
   - fig_sketch
-  # to add when lib/deltamix has the modules they call:
-  # fig1_B, fig2_modes, fig_g0, fig3, fig4, table_hss, table_smallk, precision_report,
-  # fig_dsmc_hss, table_dsmc
+  - fig1_B
+  - fig2_modes
+  - fig_g0
+  - fig3
+  - fig4
+  - table_hss
+  - table_smallk
+  - precision_report
+  # to add once their notebooks exist (lib/deltamix/dsmc.py): fig_dsmc_hss, table_dsmc
 
 # Which parameter set the DSMC entries use: `ci` (seconds) or `reference` (hours, SLURM).
 # Override with `snakemake --config dsmc_set=reference`.
@@ -46,9 +53,9 @@ figures:
       alpha_max: 1.0
       n_alpha: 91
       mixtures:
-        a: {x1: 0.5, diameter_ratio: 2.0, mass_ratio: 4.0}
-        b: {x1: 0.5, diameter_ratio: 0.2, mass_ratio: 0.5}
-        c: {x1: 0.2, diameter_ratio: 1.0, mass_ratio: 1.0, alpha22: 0.9}
+        a: {fixed: {x1: 0.5, diameter_ratio: 2.0, mass_ratio: 4.0}, alpha: alpha}
+        b: {fixed: {x1: 0.5, diameter_ratio: 0.2, mass_ratio: 0.5}, alpha: alpha}
+        c: {fixed: {x1: 0.2, diameter_ratio: 1.0, mass_ratio: 1.0, alpha22: 0.9}, alpha: alpha11, alpha12_rule: mean}
 
   fig2_modes:
     notebook: notebooks/fig2_modes.ipynb
@@ -60,54 +67,50 @@ figures:
       diameter_ratio: 0.2
       mass_ratio: 0.5
       alpha: 0.5
+      variant: derived    # stability matrices: derived, or printed (Eqs. 2.6-2.8 as printed)
       k_max: 0.5
       n_k: 101
 
+  # Marginal curves Lambda = 0: deltamix.segregation.marginal_curves(x.name, grid, y.name,
+  # grid, fixed, g_star, alpha12_rule); grids are linear, or logarithmic with `log: true`.
   fig_g0:
     notebook: notebooks/fig_g0.ipynb
     caption: Fig. figg0 (Lambda = 0 in the (sigma1/sigma2, m1/m2) plane, g* = 0)
-    outputs: [fig_g0.pdf, fig_g0.png, data/fig_g0.csv]
+    outputs: [fig_g0.pdf, fig_g0.png, data/fig_g0.csv, data/fig_g0_grid.csv]
     params:
       dim: 2
-      x1: 0.5
-      alpha: 0.5
+      fixed: {x1: 0.5, alpha: 0.5}
+      alpha12_rule: null
       g_star: 0.0
-      diameter_ratio_min: 1.0
-      diameter_ratio_max: 4.0
-      mass_ratio_min: 0.1
-      mass_ratio_max: 10.0
-      n_grid: 61
+      x: {name: diameter_ratio, min: 1.0, max: 4.0, log: false}
+      y: {name: mass_ratio, min: 0.1, max: 10.0, log: true}
+      n_grid: 41
 
   fig3:
     notebook: notebooks/fig3.ipynb
     caption: Fig. 3 (Lambda = 0 versus alpha11, |g*| -> infinity)
-    outputs: [fig3.pdf, fig3.png, data/fig3.csv]
+    outputs: [fig3.pdf, fig3.png, data/fig3.csv, data/fig3_grid.csv]
     params:
       dim: 2
-      x1: 0.5
-      diameter_ratio: 2.0
-      alpha22: 0.9        # alpha12 = (alpha11 + alpha22)/2 (caption's typo corrected)
-      g_star: .inf        # |g*| -> infinity: sign(Lambda) = sign(D_p*)
-      alpha_min: 0.1
-      alpha_max: 1.0
-      mass_ratio_min: 0.1
-      mass_ratio_max: 10.0
-      n_grid: 61
+      fixed: {x1: 0.5, diameter_ratio: 2.0, alpha22: 0.9}
+      alpha12_rule: mean  # alpha12 = (alpha11 + alpha22)/2 (the caption's typo corrected)
+      g_star: -.inf       # |g*| -> infinity with g* < 0: sign(Lambda) = sign(D_p*)
+      x: {name: alpha11, min: 0.1, max: 1.0, log: false}
+      y: {name: mass_ratio, min: 0.1, max: 10.0, log: true}
+      n_grid: 41
 
   fig4:
     notebook: notebooks/fig4.ipynb
     caption: Fig. 4 (Lambda = 0 versus common alpha, |g*| = 2)
-    outputs: [fig4.pdf, fig4.png, data/fig4.csv]
+    outputs: [fig4.pdf, fig4.png, data/fig4.csv, data/fig4_grid.csv]
     params:
       dim: 2
-      x1: 0.5
-      diameter_ratio: 2.0
+      fixed: {x1: 0.5, diameter_ratio: 2.0}
+      alpha12_rule: null
       g_star: -2.0        # hot plate at the bottom, gravity down: g* < 0
-      alpha_min: 0.1
-      alpha_max: 1.0
-      mass_ratio_min: 0.1
-      mass_ratio_max: 10.0
-      n_grid: 61
+      x: {name: alpha, min: 0.1, max: 1.0, log: false}
+      y: {name: mass_ratio, min: 0.1, max: 10.0, log: true}
+      n_grid: 41
 
   table_hss:
     notebook: notebooks/table_hss.ipynb
@@ -117,10 +120,10 @@ figures:
       dim: 2
       alphas: [0.3, 0.5, 0.7, 0.9]
       mixtures:
-        fig1a: {x1: 0.5, diameter_ratio: 2.0, mass_ratio: 4.0}
-        fig1b: {x1: 0.5, diameter_ratio: 0.2, mass_ratio: 0.5}
-        fig1c: {x1: 0.2, diameter_ratio: 1.0, mass_ratio: 1.0, alpha22: 0.9}
-        mono:  {x1: 0.5, diameter_ratio: 1.0, mass_ratio: 1.0}
+        fig1a: {fixed: {x1: 0.5, diameter_ratio: 2.0, mass_ratio: 4.0}, alpha: alpha}
+        fig1b: {fixed: {x1: 0.5, diameter_ratio: 0.2, mass_ratio: 0.5}, alpha: alpha}
+        fig1c: {fixed: {x1: 0.2, diameter_ratio: 1.0, mass_ratio: 1.0, alpha22: 0.9}, alpha: alpha11, alpha12_rule: mean}
+        mono: {fixed: {x1: 0.5, diameter_ratio: 1.0, mass_ratio: 1.0}, alpha: alpha}
 
   table_smallk:
     notebook: notebooks/table_smallk.ipynb
@@ -132,7 +135,8 @@ figures:
       diameter_ratio: 0.2
       mass_ratio: 0.5
       alpha: 0.5
-      ks: [0.001, 0.003, 0.01, 0.03, 0.1]
+      variant: derived
+      ks: [0.001, 0.002, 0.005, 0.01, 0.02, 0.05]
 
   precision_report:
     notebook: notebooks/precision_report.ipynb
@@ -143,9 +147,9 @@ figures:
       dps: 40
       alphas: [0.2, 0.5, 0.8, 0.95]
       mixtures:
-        fig1a: {x1: 0.5, diameter_ratio: 2.0, mass_ratio: 4.0}
-        fig1b: {x1: 0.5, diameter_ratio: 0.2, mass_ratio: 0.5}
-        fig1c: {x1: 0.2, diameter_ratio: 1.0, mass_ratio: 1.0, alpha22: 0.9}
+        fig1a: {fixed: {x1: 0.5, diameter_ratio: 2.0, mass_ratio: 4.0}, alpha: alpha}
+        fig1b: {fixed: {x1: 0.5, diameter_ratio: 0.2, mass_ratio: 0.5}, alpha: alpha}
+        fig1c: {fixed: {x1: 0.2, diameter_ratio: 1.0, mass_ratio: 1.0, alpha22: 0.9}, alpha: alpha11, alpha12_rule: mean}
 
   # DSMC family (notebooks written with lib/deltamix/dsmc.py). `params` is chosen from
   # `param_sets[dsmc_set]`; `resources_by_set` likewise.
@@ -187,8 +191,8 @@ figures:
         dim: 2
         alpha: 0.5
         mixtures:
-          fig1a: {x1: 0.5, diameter_ratio: 2.0, mass_ratio: 4.0}
-          fig1b: {x1: 0.5, diameter_ratio: 0.2, mass_ratio: 0.5}
+          fig1a: {fixed: {x1: 0.5, diameter_ratio: 2.0, mass_ratio: 4.0}, alpha: alpha}
+          fig1b: {fixed: {x1: 0.5, diameter_ratio: 0.2, mass_ratio: 0.5}, alpha: alpha}
         n_particles: 2000
         collisions_per_particle: 200
         n_replicas: 2
@@ -197,9 +201,9 @@ figures:
         dim: 2
         alpha: 0.5
         mixtures:
-          fig1a: {x1: 0.5, diameter_ratio: 2.0, mass_ratio: 4.0}
-          fig1b: {x1: 0.5, diameter_ratio: 0.2, mass_ratio: 0.5}
-          fig1c: {x1: 0.2, diameter_ratio: 1.0, mass_ratio: 1.0, alpha22: 0.9}
+          fig1a: {fixed: {x1: 0.5, diameter_ratio: 2.0, mass_ratio: 4.0}, alpha: alpha}
+          fig1b: {fixed: {x1: 0.5, diameter_ratio: 0.2, mass_ratio: 0.5}, alpha: alpha}
+          fig1c: {fixed: {x1: 0.2, diameter_ratio: 1.0, mass_ratio: 1.0, alpha22: 0.9}, alpha: alpha11, alpha12_rule: mean}
         n_particles: 100000
         collisions_per_particle: 5000
         n_replicas: 16

@@ -156,8 +156,27 @@ def write_json_atomic(path, data):
 
 
 # -------------------------------------------------------------------------------- main
+def _split_parameters(argv):
+    """Take every ``-p NAME VALUE`` out of argv verbatim (argparse would read a VALUE such
+    as ``-.inf`` as an option)."""
+    rest, params, i = [], [], 0
+    while i < len(argv):
+        if argv[i] in ("-p", "--parameter"):
+            if i + 2 >= len(argv):
+                raise SystemExit(f"run_notebook.py: {argv[i]} needs NAME and VALUE")
+            params.append((argv[i + 1], argv[i + 2]))
+            i += 3
+        else:
+            rest.append(argv[i])
+            i += 1
+    return rest, params
+
+
 def parse_args(argv=None):
-    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    argv = sys.argv[1:] if argv is None else list(argv)
+    argv, params = _split_parameters(argv)
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0],
+                                epilog="-p NAME VALUE (repeatable): papermill parameter, VALUE in YAML")
     p.add_argument("name", help="config entry (figures.<name>)")
     p.add_argument("--notebook", required=True)
     p.add_argument("--rule", required=True)
@@ -168,9 +187,9 @@ def parse_args(argv=None):
     p.add_argument("--figures-dir", default="figures")
     p.add_argument("--provenance", required=True)
     p.add_argument("--executed", required=True, help="where the executed notebook goes")
-    p.add_argument("-p", "--parameter", nargs=2, action="append", default=[],
-                   metavar=("NAME", "VALUE"), help="papermill parameter, value in YAML")
-    return p.parse_args(argv)
+    args = p.parse_args(argv)
+    args.parameter = params
+    return args
 
 
 def _raise_on_sigterm(signum, frame):

@@ -1,0 +1,406 @@
+"""The workflow machinery: Snakefile, profiles, notebook runner, provenance, reproducibility.
+
+The end-to-end fixture copies the repository (git ls-files) without any of the outputs the
+config declares, runs the whole workflow there with 2 cores, and the tests below read that
+run: every declared output exists, a second run has nothing to do, provenance is complete,
+and the regenerated figure data equal the committed figures/data CSVs.
+"""
+from __future__ import annotations
+
+import csv
+import hashlib
+import json
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import nbformat
+import pytest
+import yaml
+
+REPO = Path(__file__).resolve().parents[1]
+CONFIG = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
+RUNNER = REPO / "workflow" / "scripts" / "run_notebook.py"
+SNAKEMAKE = [sys.executable, "-m", "snakemake"]
+ALLOWED_LINTS = {"Specify a conda environment or container for each rule."}
+
+FULL_REBUILD_BUDGET_S = 60.0   # issue 4: full rebuild from nothing with --cores 2
+NOOP_BUDGET_S = 5.0            # issue 4: a second run that has nothing to do
+
+
+def outputs_of(name):
+    entry = CONFIG["figures"][name]
+    return [f"figures/{o}" for o in entry["outputs"]] + [f"figures/{name}.provenance.json"]
+
+
+def all_declared_outputs():
+    return {o for name in CONFIG["figures"] for o in outputs_of(name)}
+
+
+def target_outputs():
+    return [o for name in CONFIG["targets"] for o in outputs_of(name)]
+
+
+def run(cmd, cwd, timeout=300, env=None):
+    return subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=timeout,
+                          env=env, stdin=subprocess.DEVNULL)
+
+
+def sha256(path):
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
+# ------------------------------------------------------------------------- static checks
+def test_snakemake_lint_gives_no_advice_beyond_conda_or_container():
+    res = run([*SNAKEMAKE, "--lint"], cwd=REPO)
+    text = res.stdout + res.stderr
+    assert "Error" not in text and "Traceback" not in text, text[-3000:]
+    titles = set(re.findall(r"^\s+\* (.+?):?$", text, flags=re.M))
+    assert titles <= ALLOWED_LINTS, f"lint advice: {sorted(titles - ALLOWED_LINTS)}"
+    assert "Lints for snakefile" not in text
+
+
+def _dry_run_jobs(text):
+    """{rule: resources string} of every job in a dry run's plan."""
+    jobs = {}
+    for block in re.split(r"\n(?=(?:local)?rule \w+:)", text):
+        m = re.match(r"(?:local)?rule (\w+):", block)
+        if m:
+            r = re.search(r"^\s+resources: (.*)$", block, flags=re.M)
+            jobs[m.group(1)] = r.group(1) if r else ""
+    return jobs
+
+
+def test_slurm_profile_dry_run_plans_every_runnable_entry_with_its_resources():
+    runnable = [n for n, e in CONFIG["figures"].items() if (REPO / e["notebook"]).exists()]
+    res = run([*SNAKEMAKE, "-n", "--forceall", "--workflow-profile", "workflow/profiles/slurm",
+               "--config", f"targets={json.dumps(runnable)}", "dsmc_set=reference"], cwd=REPO)
+    assert res.returncode == 0, res.stdout[-3000:] + res.stderr[-3000:]
+    jobs = _dry_run_jobs(res.stdout + res.stderr)
+    assert set(runnable) <= set(jobs), f"planned {sorted(jobs)}"
+    for name in runnable:
+        e = CONFIG["figures"][name]
+        want = dict(CONFIG["default_resources"], **e.get("resources", {}),
+                    **e.get("resources_by_set", {}).get("reference", {}))
+        assert f"runtime={want['runtime']}" in jobs[name], (name, jobs[name])
+        assert f"mem_mb={want['mem_mb']}" in jobs[name], (name, jobs[name])
+
+
+def test_every_config_entry_declares_outputs_its_notebook_can_write():
+    for name, e in CONFIG["figures"].items():
+        assert e["notebook"].startswith("notebooks/") and e["notebook"].endswith(".ipynb")
+        assert e["outputs"], name
+        assert ("params" in e) != ("param_sets" in e), f"{name}: params xor param_sets"
+        if "param_sets" in e:
+            assert set(e["param_sets"]) == set(e["resources_by_set"]) >= {"ci", "reference"}
+    assert set(CONFIG["targets"]) <= set(CONFIG["figures"])
+
+
+def test_notebooks_follow_the_convention():
+    """Title, caption, a `parameters`-tagged first code cell, assertions at the end."""
+    for name, e in CONFIG["figures"].items():
+        path = REPO / e["notebook"]
+        if not path.exists():
+            continue
+        nb = nbformat.read(path, as_version=4)
+        code = [c for c in nb.cells if c.cell_type == "code"]
+        assert "parameters" in code[0].metadata.get("tags", []), name
+        assert "outdir" in code[0].source, f"{name}: no `outdir` default in the parameters cell"
+        assert nb.cells[0].cell_type == "markdown" and nb.cells[0].source.startswith("# "), name
+        assert "assert" in code[-1].source, f"{name}: last code cell must check the claims"
+        assert not any(c.outputs for c in code), f"{name}: commit notebooks without outputs"
+
+
+# ----------------------------------------------------------------- library dependencies
+def _common_helpers(cwd):
+    """workflow/rules/common.smk's helpers (plain Python), evaluated with `cwd` as root."""
+    ns = {"config": CONFIG, "CONFIGFILE": "config/config.yaml"}
+    old = os.getcwd()
+    os.chdir(cwd)
+    try:
+        exec(compile((REPO / "workflow/rules/common.smk").read_text(), "common.smk", "exec"), ns)
+    finally:
+        os.chdir(old)
+    return ns
+
+
+def test_library_inputs_are_the_import_closure_of_the_notebook(tmp_path):
+    pkg = tmp_path / "lib" / "deltamix"
+    (pkg / "hp").mkdir(parents=True)
+    files = {
+        "__init__.py": "from .base import X\n",
+        "base.py": "import numpy\n",
+        "physics.py": "from . import base\nfrom .hp import deep\n",
+        "other.py": "import deltamix.base\n",
+        "hp/__init__.py": "",
+        "hp/deep.py": "from ..base import X\n",
+    }
+    for rel, text in files.items():
+        (pkg / rel).write_text(text)
+    (pkg / "table.json").write_text("{}")
+
+    def notebook(source):
+        nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(source)])
+        path = tmp_path / f"nb{abs(hash(source))}.ipynb"
+        nbformat.write(nb, path)
+        return path
+
+    ns = _common_helpers(tmp_path)
+    old = os.getcwd()
+    os.chdir(tmp_path)
+    try:
+        got = ns["library_inputs"](notebook("%matplotlib inline\nfrom deltamix import physics\n"))
+        none = ns["library_inputs"](notebook("import numpy\n"))
+    finally:
+        os.chdir(old)
+    p = "lib/deltamix/"
+    assert got == sorted(p + f for f in ("__init__.py", "base.py", "physics.py",
+                                         "hp/__init__.py", "hp/deep.py")) + [p + "table.json"]
+    assert none == [], "a notebook that imports no library module must not rerun on library edits"
+
+
+def test_papermill_arguments_are_yaml_that_round_trips():
+    ns = _common_helpers(REPO)
+    import shlex
+    for name in CONFIG["figures"]:
+        words = shlex.split(ns["papermill_args"](name))
+        assert words[::3] == ["-p"] * (len(words) // 3)
+        parsed = {k: yaml.safe_load(v) for k, v in zip(words[1::3], words[2::3])}
+        assert parsed == ns["entry_params"](name), name
+
+
+# ------------------------------------------------------------------- the notebook runner
+def _runner_repo(tmp_path):
+    """A scratch repository holding only the runner (so results/tmp is the scratch one)."""
+    root = tmp_path / "repo"
+    (root / "workflow" / "scripts").mkdir(parents=True)
+    shutil.copy(RUNNER, root / "workflow" / "scripts" / "run_notebook.py")
+    (root / "config.yaml").write_text("x: 1\n")
+    return root
+
+
+def _tiny_notebook(path, body):
+    cells = [nbformat.v4.new_code_cell("outdir = '.'\nlabel = 'x'", metadata={"tags": ["parameters"]}),
+             nbformat.v4.new_code_cell(textwrap.dedent(body))]
+    nb = nbformat.v4.new_notebook(cells=cells, metadata={"kernelspec": {
+        "name": "python3", "display_name": "Python 3", "language": "python"}})
+    nbformat.write(nb, path)
+    return path
+
+
+def _runner_cmd(root, nb, label, figures="figures"):
+    return [sys.executable, str(root / "workflow/scripts/run_notebook.py"), label,
+            "--notebook", str(nb), "--rule", "r", "--config", str(root / "config.yaml"),
+            "--inputs", str(nb), "--figures-dir", str(root / figures),
+            "--outputs", str(root / figures / "out.csv"),
+            "--provenance", str(root / "figures" / f"{label}.provenance.json"),
+            "--executed", str(root / "results" / "notebooks" / f"{label}.ipynb"),
+            "-p", "label", label]
+
+
+WRITE_OUT = """
+from pathlib import Path
+from ipykernel import get_connection_info
+info = get_connection_info(unpack=True)
+Path(outdir, "out.csv").write_text(f"label,transport,ip\\n{label},{info['transport']},{info['ip']}\\n")
+"""
+
+
+def test_runner_writes_outputs_and_a_complete_provenance_record(tmp_path):
+    root = _runner_repo(tmp_path)
+    nb = _tiny_notebook(root / "nb.ipynb", WRITE_OUT)
+    res = run(_runner_cmd(root, nb, "ok"), cwd=root, timeout=120)
+    assert res.returncode == 0, res.stderr[-3000:]
+    out = root / "figures" / "out.csv"
+    prov = json.loads((root / "figures" / "ok.provenance.json").read_text())
+    assert prov["outputs"] == {"figures/out.csv": sha256(out)}
+    assert prov["parameters"] == {"label": "ok"}
+    assert prov["inputs"] == {"nb.ipynb": sha256(nb)}
+    assert prov["config"]["sha256"] == sha256(root / "config.yaml")
+    assert prov["environment"]["packages"]["papermill"]
+    assert prov["environment"]["python"].startswith(".".join(map(str, sys.version_info[:2])))
+    assert prov["duration_s"] > 0 and prov["end"] >= prov["start"]
+    assert set(prov["git"]) == {"commit", "dirty"}
+    assert (root / "results" / "notebooks" / "ok.ipynb").exists()
+    assert list((root / "results" / "tmp").iterdir()) == []
+
+
+@pytest.mark.parametrize("body, why", [
+    ("from pathlib import Path\nPath(outdir, 'out.csv').write_text('a')\nraise RuntimeError('x')",
+     "the notebook fails after writing"),
+    ("from pathlib import Path\nPath(outdir, 'out.csv').write_text('a')\n"
+     "Path(outdir, 'extra.csv').write_text('b')", "an undeclared output"),
+    ("pass", "a declared output is missing"),
+])
+def test_failed_run_leaves_no_output_a_later_run_would_trust(tmp_path, body, why):
+    root = _runner_repo(tmp_path)
+    nb = _tiny_notebook(root / "nb.ipynb", body)
+    res = run(_runner_cmd(root, nb, "bad"), cwd=root, timeout=120)
+    assert res.returncode != 0, why
+    assert not (root / "figures").exists() or not any((root / "figures").rglob("*")), why
+    assert list((root / "results" / "tmp").iterdir()) == [], why
+
+
+def test_sigterm_during_a_run_leaves_no_output(tmp_path):
+    root = _runner_repo(tmp_path)
+    nb = _tiny_notebook(root / "nb.ipynb", """
+        from pathlib import Path
+        import time
+        Path(outdir, 'out.csv').write_text('partial')
+        time.sleep(60)
+    """)
+    proc = subprocess.Popen(_runner_cmd(root, nb, "term"), cwd=root, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL)
+    try:
+        deadline = time.monotonic() + 60
+        while not list((root / "results").glob("tmp/*/out.csv")):
+            assert time.monotonic() < deadline, "notebook never started"
+            assert proc.poll() is None, "runner died early"
+            time.sleep(0.1)
+        proc.send_signal(signal.SIGTERM)
+        assert proc.wait(timeout=30) != 0
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert not (root / "figures").exists() or not any((root / "figures").rglob("*"))
+    assert list((root / "results" / "tmp").iterdir()) == []
+
+
+@pytest.mark.slow
+def test_many_kernels_started_at_once_all_run_over_private_ipc_sockets(tmp_path):
+    """The kernel start-up race guard (run_notebook.py docstring): 2 rounds of 6 notebooks
+    started simultaneously on 2 cores; every one must succeed, each over its own ipc path."""
+    root = _runner_repo(tmp_path)
+    nb = _tiny_notebook(root / "nb.ipynb", WRITE_OUT)
+    seen = []
+    for rnd in range(2):
+        labels = [f"k{rnd}_{i}" for i in range(6)]
+        procs = [subprocess.Popen(_runner_cmd(root, nb, lab, figures=f"figures/{lab}"),
+                                  cwd=root, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                                  text=True) for lab in labels]
+        for lab, p in zip(labels, procs):
+            _, err = p.communicate(timeout=240)
+            assert p.returncode == 0, f"{lab}: {err[-2000:]}"
+        for lab in labels:
+            row = list(csv.DictReader(open(root / "figures" / lab / "out.csv")))[0]
+            assert row["label"] == lab and row["transport"] == "ipc"
+            seen.append(row["ip"])
+    assert len(set(seen)) == len(seen), "two kernels shared an ipc endpoint"
+
+
+# ------------------------------------------------------------------------ end to end
+@dataclass
+class E2E:
+    root: Path
+    full: subprocess.CompletedProcess
+    full_s: float
+    noop: subprocess.CompletedProcess
+    noop_s: float
+
+
+def _repository_files():
+    res = run(["git", "ls-files", "-z", "--cached", "--others", "--exclude-standard"], cwd=REPO)
+    assert res.returncode == 0, res.stderr
+    return [f for f in res.stdout.split("\0") if f and (REPO / f).is_file()]
+
+
+@pytest.fixture(scope="module")
+def e2e(tmp_path_factory):
+    root = tmp_path_factory.mktemp("e2e") / "repo"
+    declared = all_declared_outputs()
+    for f in _repository_files():
+        if f in declared:
+            continue  # start from nothing
+        (root / f).parent.mkdir(parents=True, exist_ok=True)
+        shutil.copy2(REPO / f, root / f)
+    git = ["git", "-c", "user.name=e2e", "-c", "user.email=e2e@localhost"]
+    for cmd in (["init", "-q"], ["add", "-A"], ["commit", "-q", "-m", "e2e snapshot"]):
+        assert run(git + cmd, cwd=root).returncode == 0
+    profile = ["--workflow-profile", "workflow/profiles/default", "--cores", "2"]
+    t0 = time.perf_counter()
+    full = run([*SNAKEMAKE, *profile], cwd=root, timeout=900)
+    full_s = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    noop = run([*SNAKEMAKE, *profile, "-n"], cwd=root, timeout=120)
+    noop_s = time.perf_counter() - t0
+    print(f"\nfull rebuild {full_s:.1f} s, no-op dry run {noop_s:.2f} s")
+    return E2E(root, full, full_s, noop, noop_s)
+
+
+@pytest.mark.slow
+def test_full_workflow_from_nothing_builds_every_declared_output(e2e):
+    assert e2e.full.returncode == 0, e2e.full.stdout[-4000:] + e2e.full.stderr[-4000:]
+    missing = [o for o in target_outputs() if not (e2e.root / o).is_file()]
+    assert not missing, missing
+    assert not list((e2e.root / "results" / "tmp").iterdir()), "temporary outputs left behind"
+
+
+@pytest.mark.slow
+def test_second_run_has_nothing_to_do(e2e):
+    assert e2e.noop.returncode == 0, e2e.noop.stderr[-3000:]
+    assert "Nothing to be done" in e2e.noop.stdout + e2e.noop.stderr, e2e.noop.stdout[-3000:]
+
+
+@pytest.mark.slow
+def test_full_rebuild_and_noop_meet_the_time_budget(e2e):
+    assert e2e.full_s < FULL_REBUILD_BUDGET_S, f"full rebuild took {e2e.full_s:.1f} s"
+    assert e2e.noop_s < NOOP_BUDGET_S, f"no-op run took {e2e.noop_s:.2f} s"
+
+
+@pytest.mark.slow
+def test_provenance_names_commit_rule_parameters_and_hashes(e2e):
+    head = run(["git", "rev-parse", "HEAD"], cwd=e2e.root).stdout.strip()
+    ns = _common_helpers(REPO)
+    for name in CONFIG["targets"]:
+        prov = json.loads((e2e.root / f"figures/{name}.provenance.json").read_text())
+        assert prov["git"] == {"commit": head, "dirty": False}, name
+        assert prov["rule"] == name and prov["notebook"] == CONFIG["figures"][name]["notebook"]
+        assert prov["parameters"] == ns["entry_params"](name)
+        assert prov["config"]["sha256"] == sha256(e2e.root / "config/config.yaml")
+        assert prov["inputs"][prov["notebook"]] == sha256(e2e.root / prov["notebook"])
+        for rel, digest in prov["inputs"].items():
+            assert digest == sha256(e2e.root / rel), rel
+        assert set(prov["outputs"]) == set(outputs_of(name)[:-1])
+        for rel, digest in prov["outputs"].items():
+            assert digest == sha256(e2e.root / rel), rel
+
+
+def _read_csv(path):
+    with open(path, newline="") as f:
+        return list(csv.reader(f))
+
+
+def _as_float(text):
+    try:
+        return float(text)
+    except ValueError:
+        return None
+
+
+@pytest.mark.slow
+def test_regenerated_figure_data_equal_the_committed_csv(e2e):
+    """Numbers behind every target figure, regenerated from nothing, against figures/data/."""
+    import numpy as np
+    csvs = [o for o in target_outputs() if o.endswith(".csv")]
+    assert csvs, "no figure data declared"
+    for rel in csvs:
+        committed = REPO / rel
+        assert committed.is_file(), f"{rel} is declared but not committed: run the workflow"
+        old, new = _read_csv(committed), _read_csv(e2e.root / rel)
+        assert old[0] == new[0], f"{rel}: columns changed"
+        assert len(old) == len(new), f"{rel}: {len(old)} rows committed, {len(new)} regenerated"
+        for i, (ro, rn) in enumerate(zip(old[1:], new[1:]), start=2):
+            for col, a, b in zip(old[0], ro, rn):
+                fa, fb = _as_float(a), _as_float(b)
+                if fa is None or fb is None:
+                    assert a == b, f"{rel}:{i} {col}: {a!r} != {b!r}"
+                else:
+                    assert np.isclose(fb, fa, rtol=1e-12, atol=1e-300, equal_nan=True), \
+                        f"{rel}:{i} {col}: committed {a}, regenerated {b}"
