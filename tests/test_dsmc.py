@@ -184,6 +184,20 @@ def test_trajectory_does_not_depend_on_how_the_run_is_chunked():
     assert ka[1] == 1000 and ka[3] + ka[4] + ka[5] == 1000 and ka[2] >= 1000
 
 
+def test_two_dimensional_fast_kernel_follows_the_generic_kernel():
+    """run2d (scalar code for d = 2) uses the random stream exactly as run: same collisions of
+    each type, same candidates, velocities equal up to rounding."""
+    v, n1, masses, alphas, pref, st = _kernel_setup(N=600, n1=200)
+    va, vb = v.copy(), v.copy()
+    ka, kb = np.zeros(6), np.zeros(6)
+    oa, ob = np.zeros((5, K.N_COLS)), np.zeros((5, K.N_COLS))
+    K.run(va, n1, masses, alphas, 0.7, pref, K.MODE_KERNEL, 5, 300, st.copy(), ka, oa)
+    K.run2d(vb, n1, masses, alphas, 0.7, pref, 5, 300, st.copy(), kb, ob)
+    assert np.array_equal(ka[1:], kb[1:])
+    assert abs(ka[0] - kb[0]) < 1e-12 * ka[0]
+    assert np.max(np.abs(va - vb)) < 1e-9 * np.max(np.abs(va))
+
+
 def test_total_momentum_stays_zero_in_a_long_run():
     v, n1, masses, alphas, pref, st = _kernel_setup(N=1000, n1=300)
     m = np.where(np.arange(1000) < n1, masses[0], masses[1])

@@ -413,6 +413,178 @@ def run(v, n1, masses, alphas, delta, rate_prefactor, mode, n_samples, coll_per_
 
 
 @nb.njit(cache=True, nogil=True)
+def run2d(v, n1, masses, alphas, delta, rate_prefactor, n_samples, coll_per_sample,
+          rng, state, out):
+    """``run`` for d = 2 and mode KERNEL with the vector algebra written out in scalars (no
+    temporary arrays in the candidate loop). Same process and the same use of the random
+    stream as ``run``: the two give the same trajectory up to floating-point rounding."""
+    n = v.shape[0]
+    n2 = n - n1
+    m1 = masses[0]
+    m2 = masses[1]
+    mu12 = m1 / (m1 + m2)
+    mu21 = m2 / (m1 + m2)
+    a11 = alphas[0]
+    a22 = alphas[1]
+    a12 = alphas[2]
+    twodelta = 2.0 * delta
+    vmax2 = np.zeros(2)
+    mj = np.zeros(9)
+    t = state[0]
+    n_acc_tot = state[1]
+    n_cand_tot = state[2]
+    n_t0 = 0
+    n_t1 = 0
+    n_t2 = 0
+    use_bits = (n1 < 2 ** 13) and (n2 < 2 ** 13)
+    for s in range(n_samples):
+        vmax2[0] = _speeds2_max(v, 0, n1)
+        vmax2[1] = _speeds2_max(v, n1, n)
+        _majorant(vmax2, rate_prefactor, mj)
+        lam = mj[0]
+        c0 = mj[1]
+        c1 = mj[2]
+        q0 = mj[3]
+        q1 = mj[4]
+        q2 = mj[5]
+        gi0 = mj[6]
+        gi1 = mj[7]
+        gi2 = mj[8]
+        vm1 = vmax2[0]
+        vm2 = vmax2[1]
+        acc = 0
+        cand_since = 0
+        while acc < coll_per_sample:
+            cand_since += 1
+            u = next_double(rng)
+            if u < c0:
+                u = u * q0
+                na = n1
+                nbm = n1 - 1
+                offa = 0
+                offb = 0
+                ginv = gi0
+                tp = 0
+            elif u < c1:
+                u = (u - c0) * q1
+                na = n2
+                nbm = n2 - 1
+                offa = n1
+                offb = n1
+                ginv = gi1
+                tp = 1
+            else:
+                u = (u - c1) * q2
+                na = n1
+                nbm = n2
+                offa = 0
+                offb = n1
+                ginv = gi2
+                tp = 2
+            x = u * na
+            ia = int(x)
+            if ia >= na:
+                ia = na - 1
+            if use_bits:
+                ub = x - ia
+            else:
+                ub = next_double(rng)
+            ib = int(ub * nbm)
+            if ib >= nbm:
+                ib = nbm - 1
+            if tp != 2 and ib >= ia:
+                ib += 1
+            k = offa + ia
+            l = offb + ib
+            ua = next_double(rng)
+            vk0 = v[k, 0]
+            vk1 = v[k, 1]
+            vl0 = v[l, 0]
+            vl1 = v[l, 1]
+            g0 = vk0 - vl0
+            g1 = vk1 - vl1
+            gabs = math.sqrt(g0 * g0 + g1 * g1)
+            p = gabs * ginv
+            if ua >= p:
+                continue
+            # sigma_hat = c ghat + s ghat_perp, s uniform in [-1, 1]: density (sigma.g)_+/2
+            sn = 2.0 * (ua / p) - 1.0
+            cs = math.sqrt(max(0.0, 1.0 - sn * sn))
+            ig = 1.0 / gabs
+            h0 = g0 * ig
+            h1 = g1 * ig
+            s0 = cs * h0 - sn * h1
+            s1 = cs * h1 + sn * h0
+            gn = cs * gabs                      # sigma_hat . g
+            if tp == 0:
+                J = (1.0 + a11) * gn + twodelta
+                fk = 0.5 * J
+                fl = 0.5 * J
+                n_t0 += 1
+            elif tp == 1:
+                J = (1.0 + a22) * gn + twodelta
+                fk = 0.5 * J
+                fl = 0.5 * J
+                n_t1 += 1
+            else:
+                J = (1.0 + a12) * gn + twodelta
+                fk = mu21 * J
+                fl = mu12 * J
+                n_t2 += 1
+            vk0 -= fk * s0
+            vk1 -= fk * s1
+            vl0 += fl * s0
+            vl1 += fl * s1
+            v[k, 0] = vk0
+            v[k, 1] = vk1
+            v[l, 0] = vl0
+            v[l, 1] = vl1
+            acc += 1
+            sk = vk0 * vk0 + vk1 * vk1
+            sl = vl0 * vl0 + vl1 * vl1
+            bk = vm1 if k < n1 else vm2
+            bl = vm1 if l < n1 else vm2
+            if sk > bk or sl > bl:
+                if k < n1:
+                    if sk > vm1:
+                        vm1 = sk
+                elif sk > vm2:
+                    vm2 = sk
+                if l < n1:
+                    if sl > vm1:
+                        vm1 = sl
+                elif sl > vm2:
+                    vm2 = sl
+                vmax2[0] = vm1
+                vmax2[1] = vm2
+                t += cand_since / lam
+                n_cand_tot += cand_since
+                cand_since = 0
+                _majorant(vmax2, rate_prefactor, mj)
+                lam = mj[0]
+                c0 = mj[1]
+                c1 = mj[2]
+                q0 = mj[3]
+                q1 = mj[4]
+                q2 = mj[5]
+                gi0 = mj[6]
+                gi1 = mj[7]
+                gi2 = mj[8]
+        t += cand_since / lam
+        n_cand_tot += cand_since
+        n_acc_tot += acc
+        out[s, COL_COLL] = n_acc_tot
+        out[s, COL_TIME] = t
+        moments(v, n1, masses, out[s])
+    state[0] = t
+    state[1] = n_acc_tot
+    state[2] = n_cand_tot
+    state[3] += n_t0
+    state[4] += n_t1
+    state[5] += n_t2
+
+
+@nb.njit(cache=True, nogil=True)
 def collide_pair(v1, v2, m1, m2, shat, alpha, delta):
     """Test/utility wrapper: the numba collision rule applied to copies of two velocities.
     Returns (v1', v2')."""

@@ -445,7 +445,10 @@ def _run_replica(p, s, seedseq, progress_cb=None):
     i = 1
     while i < S:
         n = min(chunk, S - i)
-        if p["backend"] == "numba":
+        if p["backend"] == "numba" and s["d"] == 2 and mode == K.MODE_KERNEL:
+            K.run2d(v, s["N1"], s["masses"], s["alphas"], s["delta"], s["pref"], n,
+                    s["coll_per_sample"], rng, state, out[i:i + n])
+        elif p["backend"] == "numba":
             K.run(v, s["N1"], s["masses"], s["alphas"], s["delta"], s["pref"], mode, n,
                   s["coll_per_sample"], rng, state, out[i:i + n])
         else:
