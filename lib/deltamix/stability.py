@@ -1,0 +1,409 @@
+"""Linear stability of the HSS: matrices M0, M1, M2 (Eqs. 2.5-2.8), longitudinal modes (2.10.0,
+2.11), the transverse shear mode (2.3.2, 2.4) and the small-k expansion (2.14.1, Appendix B).
+
+Everything is in the reduced units of Sec. III: tau = nu_H t, ell = r n_H sigma12^(d-1) (k is
+dimensionless), variables (rho, theta, Pi, w_par) = (dx1/x1, dT/T, dp/p, dU_par/v_th) in the
+paper's order, Fourier kernel exp(-i k.l) (Eq. 2.3.1).
+
+Two variants of the matrices:
+  "derived"  -- from linearising Eqs. 1.23-1.26 with the scalings 1.27-1.29
+                (docs/stability_matrices.md; symbolic derivation in
+                docs/derivations/derive_stability_matrices.py);
+  "printed"  -- Eqs. 2.6-2.8 exactly as printed.
+They differ only in the six heat-flux entries listed in ``PRINTED_DIFFERS_FROM_DERIVED``: the
+printed 2.8 has -(2/d) {x1 D''*, lambda*, L*} in rows theta and Pi where the derivation gives
+-(1/d) {x1 D''*, lambda*, L*}.
+
+Sign convention: with the kernel exp(-i k.l) a gradient becomes +i k, which fixes the sign of
+i k M1. The opposite kernel flips M1 -> -M1; the spectrum is unchanged (conjugation by
+diag(1, 1, 1, -1), i.e. w_par -> -w_par, maps M1 to -M1 and leaves M0, M2 alone).
+"""
+from __future__ import annotations
+
+import itertools
+from typing import NamedTuple
+
+import numpy as np
+
+__all__ = [
+    "VARIABLES", "PRINTED_DIFFERS_FROM_DERIVED", "longitudinal_matrices", "appendix_b_matrices",
+    "longitudinal_modes", "transverse_mode", "transverse_coefficient", "SmallK",
+    "small_k_from_matrices", "appendix_b_formulas", "small_k_coefficients", "modes_for_mixture",
+    "MixtureModes",
+]
+
+VARIABLES = ("rho", "theta", "Pi", "w_par")
+
+#: (matrix, row, column), 0-based, where the printed 2.6-2.8 differ from the derived matrices.
+PRINTED_DIFFERS_FROM_DERIVED = frozenset({
+    ("M2", 1, 0), ("M2", 1, 1), ("M2", 1, 2),   # theta row: -(2/d) vs -(1/d) {x1 D''*, lambda*, L*}
+    ("M2", 2, 0), ("M2", 2, 1), ("M2", 2, 2),   # Pi row:    -(2/d) vs -(1/d) {x1 D''*, lambda*, L*}
+})
+
+#: Elements where Appendix B's element lists (b5, b6, b7.0, b9, b12) differ from the printed 2.8.
+APPENDIX_B_DIFFERS_FROM_PRINTED = frozenset({("M2", 3, 3)})  # b12: M44 is twice the 2.8 value
+
+_PERMS4 = np.array(list(itertools.permutations(range(4))))  # (24, 4)
+
+
+# ---------------------------------------------------------------------------------------------
+# validation helpers
+# ---------------------------------------------------------------------------------------------
+def _finite(name, x):
+    a = np.asarray(x, dtype=float)
+    if not np.all(np.isfinite(a)):
+        raise ValueError(f"{name} must be finite (got {x!r})")
+    return a
+
+
+def _check_mu_x1_d(mu, x1, d):
+    mu = _finite("mu", mu)
+    x1 = _finite("x1", x1)
+    d = _finite("d", d)
+    if np.any(mu <= 0):
+        raise ValueError(f"mu = m1/m2 must be > 0 (got {mu!r})")
+    if np.any((x1 <= 0) | (x1 >= 1)):
+        raise ValueError(f"x1 must lie in the open interval (0, 1) (got {x1!r})")
+    if np.any(d < 1):
+        raise ValueError(f"d (dimension) must be >= 1 (got {d!r})")
+    return mu, x1, d
+
+
+# ---------------------------------------------------------------------------------------------
+# matrices
+# ---------------------------------------------------------------------------------------------
+def longitudinal_matrices(mu, x1, d, A, B, D, D_p, D_T, D_pp, L, lam, eta, zeta_U, variant="derived"):
+    """Matrices M0, M1, M2 of Eq. (2.5) for the longitudinal variables (rho, theta, Pi, w_par).
+
+    Eqs. (2.6)-(2.8). Inputs are reduced: mu = m1/m2, mole fraction x1, dimension d, A (2.9),
+    B (2.10), D*, D_p*, D_T* (a1-a3), D''*, L*, lambda* (a6), eta* (a5), zeta_U (a7); all
+    broadcast together. Returns three float arrays of shape (..., 4, 4).
+
+    variant="derived": from the linearised Eqs. 1.23-1.26 (docs/stability_matrices.md);
+    variant="printed": Eqs. 2.6-2.8 exactly as printed -- differs only in the heat-flux entries
+    of rows theta and Pi of M2 (``PRINTED_DIFFERS_FROM_DERIVED``): printed -(2/d){x1 D''*,
+    lambda*, L*}, derived -(1/d){x1 D''*, lambda*, L*}.
+    """
+    if variant not in ("derived", "printed"):
+        raise ValueError(f"variant must be 'derived' or 'printed' (got {variant!r})")
+    mu, x1, d = _check_mu_x1_d(mu, x1, d)
+    vals = [_finite(n, v) for n, v in zip(
+        ("A", "B", "D", "D_p", "D_T", "D_pp", "L", "lam", "eta", "zeta_U"),
+        (A, B, D, D_p, D_T, D_pp, L, lam, eta, zeta_U))]
+    mu, x1, d, A, B, D, D_p, D_T, D_pp, L, lam, eta, zeta_U = np.broadcast_arrays(mu, x1, d, *vals)
+    shape = mu.shape
+    x2 = 1.0 - x1
+    mu12 = mu / (1.0 + mu)
+    f = (mu * x1 + x2) / mu12                 # (mu x1 + x2)/mu12
+    g = (1.0 - mu) / (4.0 * mu12)             # (1 - mu)/(4 mu12)
+    h = (1.0 if variant == "derived" else 2.0) / d   # heat-flux prefactor: 1/d derived, 2/d printed
+
+    M0 = np.zeros(shape + (4, 4))
+    M0[..., 1, 0] = -A
+    M0[..., 1, 1] = B
+    M0[..., 2, 0] = -A
+    M0[..., 2, 1] = B
+
+    M1 = np.zeros(shape + (4, 4))
+    M1[..., 1, 3] = -(2.0 / d + zeta_U)
+    M1[..., 2, 3] = -((d + 2.0) / d + zeta_U)
+    M1[..., 3, 2] = -0.25 * (1.0 + mu) / (x1 * mu + x2)
+
+    M2 = np.zeros(shape + (4, 4))
+    M2[..., 0, 0] = -0.25 * f * D
+    M2[..., 0, 1] = -0.25 * f * D_T / x1
+    M2[..., 0, 2] = -0.25 * f * D_p / x1
+    M2[..., 1, 0] = x1 * (g * D - h * D_pp)
+    M2[..., 1, 1] = g * D_T - h * lam
+    M2[..., 1, 2] = g * D_p - h * L
+    M2[..., 2, 0] = -h * x1 * D_pp
+    M2[..., 2, 1] = -h * lam
+    M2[..., 2, 2] = -h * L
+    M2[..., 3, 3] = -(d - 1.0) / (2.0 * d) * (1.0 + mu) / (mu * x1 + x2) * eta
+    return M0, M1, M2
+
+
+def appendix_b_matrices(mu, x1, d, A, B, D, D_p, D_T, D_pp, L, lam, eta, zeta_U):
+    """The matrices implied by Appendix B's element lists (b5, b6, b7.0, b9, b12) as printed.
+
+    They equal the printed 2.6-2.8 except M44 (b12): -(1+mu)/(mu x1 + x2) (d-1)/d eta*, twice
+    the 2.8 value (``APPENDIX_B_DIFFERS_FROM_PRINTED``). Elements Appendix B does not list are
+    taken from 2.6-2.8 (they do not enter b2-b11).
+    """
+    M0, M1, M2 = longitudinal_matrices(mu, x1, d, A, B, D, D_p, D_T, D_pp, L, lam, eta, zeta_U,
+                                       variant="printed")
+    mu_, x1_, d_, eta_ = np.broadcast_arrays(*(np.asarray(v, float) for v in (mu, x1, d, eta)))
+    M2 = M2.copy()
+    M2[..., 3, 3] = -(1.0 + mu_) / (mu_ * x1_ + 1.0 - x1_) * (d_ - 1.0) / d_ * eta_
+    return M0, M1, M2
+
+
+def transverse_coefficient(mu, x1, eta):
+    """c_perp in d w_perp/d tau = -c_perp k^2 w_perp: (1+mu)/(4(x2 + mu x1)) eta*, Eq. (2.3.2)."""
+    mu = _finite("mu", mu)
+    x1 = _finite("x1", x1)
+    if np.any(mu <= 0):
+        raise ValueError(f"mu = m1/m2 must be > 0 (got {mu!r})")
+    if np.any((x1 <= 0) | (x1 >= 1)):
+        raise ValueError(f"x1 must lie in the open interval (0, 1) (got {x1!r})")
+    eta = _finite("eta", eta)
+    return (1.0 + mu) / (4.0 * (1.0 - x1 + mu * x1)) * eta
+
+
+def transverse_mode(k, mu, x1, eta):
+    """Decay rate of the d-1 transverse shear modes, Eqs. (2.3.2), (2.4):
+    s_perp(k) = -(1+mu)/(4(x2 + mu x1)) eta* k^2.
+
+    ``k`` (any shape) broadcasts against the parameters.
+    """
+    k = _finite("k", k)
+    return -transverse_coefficient(mu, x1, eta) * k ** 2
+
+
+# ---------------------------------------------------------------------------------------------
+# small-k expansion
+# ---------------------------------------------------------------------------------------------
+class SmallK(NamedTuple):
+    """Coefficients of s_n(k) = s_n^(0) + k s_n^(1) + k^2 s_n^(2) (Eq. 2.14.1), n = 1..4 on the
+    last axis in Appendix B's order: s1 -> B (heat/cooling mode), s2 -> diffusive mode,
+    s3 -> +i c k sound, s4 -> -i c k sound."""
+
+    s0: np.ndarray
+    s1: np.ndarray
+    s2: np.ndarray
+
+    def evaluate(self, k):
+        """s_n(k) to O(k^2) for an array of k: shape (..., nk, 4)."""
+        k = np.asarray(k, dtype=float)[:, None]
+        return self.s0[..., None, :] + k * self.s1[..., None, :] + k ** 2 * self.s2[..., None, :]
+
+
+def small_k_from_matrices(M0, M1, M2):
+    """Systematic (Rayleigh-Schroedinger / Kato) perturbation theory of M0 + i k M1 + k^2 M2
+    to O(k^2), vectorised over leading axes -- Eq. (2.14.1) from the matrices alone.
+
+    Uses only that M0 is diagonalisable with spectrum {B (simple), 0 (threefold)}, so that
+    M0^2 = B M0 and P_B = M0/B is the spectral projector (B = tr M0 != 0), and that the
+    first-order operator on the zero eigenspace has distinct eigenvalues:
+      s1 = B + k i tr(P_B M1) + k^2 [tr(P_B M2) - tr(P_B M1 P_0 M1)/B],
+      zero modes: K1 = L M1 R, K2 = L M2 R + L M1 P_B M1 R / B on range(P_0) (R basis, L dual),
+      s^(1) = i lambda_j(K1), s^(2) = (Y K2 X)_jj with K1 = X diag(lambda) Y.
+    Returns SmallK ordered as Appendix B (see SmallK).
+    """
+    M0, M1, M2 = np.broadcast_arrays(*(np.asarray(m, dtype=float) for m in (M0, M1, M2)))
+    B = np.trace(M0, axis1=-2, axis2=-1)
+    if np.any(B == 0):
+        raise ValueError("B = tr M0 must be nonzero for the small-k expansion")
+    scale = np.max(np.abs(M0), axis=(-2, -1))
+    if np.any(np.abs(M0 @ M0 - B[..., None, None] * M0).max(axis=(-2, -1)) > 1e-10 * scale ** 2):
+        raise ValueError("M0 must satisfy M0^2 = B M0 (spectrum {B, 0, 0, 0}, diagonalisable)")
+    I = np.eye(4)
+    PB = M0 / B[..., None, None]
+    P0 = I - PB
+    Bc = B[..., None, None]
+    s1_first = 1j * np.trace(PB @ M1, axis1=-2, axis2=-1)
+    s1_second = np.trace(PB @ M2, axis1=-2, axis2=-1) - np.trace(PB @ M1 @ P0 @ M1, axis1=-2, axis2=-1) / B
+    # basis of range(P0): leading 3 left singular vectors (P0 has rank 3)
+    U, _, _ = np.linalg.svd(P0)
+    R = U[..., :, :3]                                   # (..., 4, 3), orthonormal columns
+    Lm = np.swapaxes(R, -1, -2) @ P0                    # dual: Lm R = 1, Lm v_B = 0
+    K1 = Lm @ M1 @ R
+    K2 = Lm @ M2 @ R + Lm @ M1 @ PB @ M1 @ R / Bc
+    lam, X = np.linalg.eig(K1)
+    Y = np.linalg.inv(X)
+    s2_zero = np.einsum("...jk,...kl,...lj->...j", Y, K2.astype(complex), X)
+    s1_zero = 1j * lam
+    # order: diffusive (smallest |s^(1)|), then Im s^(1) > 0 (s3), Im s^(1) < 0 (s4)
+    idx_diff = np.argmin(np.abs(s1_zero), axis=-1)
+    key = np.where(np.arange(3) == idx_diff[..., None], np.inf, np.imag(s1_zero))
+    order = np.argsort(-key, axis=-1, kind="stable")     # diffusive first (inf), then Im desc.
+    s1_zero = np.take_along_axis(s1_zero, order, axis=-1)
+    s2_zero = np.take_along_axis(s2_zero, order, axis=-1)
+    zeros = np.zeros(B.shape + (3,), dtype=complex)
+    s0 = np.concatenate([B[..., None].astype(complex), zeros], axis=-1)
+    s1 = np.concatenate([s1_first[..., None], s1_zero], axis=-1)
+    s2 = np.concatenate([s1_second[..., None].astype(complex), s2_zero], axis=-1)
+    return SmallK(s0, s1, s2)
+
+
+def appendix_b_formulas(M0, M1, M2):
+    """Appendix B closed forms, Eqs. (b2), (b7), (b8), (b10), (b11), evaluated with the matrix
+    elements read from (M0, M1, M2) (A = -M0_21, B = M0_22; 1-based element names as the paper).
+
+    s1: B, 0, [B(M22+M23) - M24 M43 - A(M12+M13)]/B                         (b2)
+    s2: 0, 0, (B M11 + A M12)/B                                               (b8)
+    s3,4: 0, +-sqrt(M43 (M24 - M34)), Gamma/(B[(M24-M34) M43 - 3 s^(1)2])    (b7, b10, b11)
+    """
+    M0, M1, M2 = np.broadcast_arrays(*(np.asarray(m, dtype=float) for m in (M0, M1, M2)))
+    A = -M0[..., 1, 0]
+    B = M0[..., 1, 1]
+    if np.any(B == 0):
+        raise ValueError("B must be nonzero for the small-k expansion (Appendix B)")
+    e = lambda M, i, j: M[..., i - 1, j - 1]
+    M11, M12, M13 = e(M2, 1, 1), e(M2, 1, 2), e(M2, 1, 3)
+    M22, M23, M33, M44 = e(M2, 2, 2), e(M2, 2, 3), e(M2, 3, 3), e(M2, 4, 4)
+    M24, M34, M43 = e(M1, 2, 4), e(M1, 3, 4), e(M1, 4, 3)
+    s1_2 = (B * (M22 + M23) - M24 * M43 - A * (M12 + M13)) / B                          # (b2)
+    s2_2 = (B * M11 + A * M12) / B                                                        # (b8)
+    s34_1sq = M43 * (M24 - M34)                                                           # (b7)
+    s34_1 = np.sqrt(s34_1sq.astype(complex))
+    Gam = (A * (M43 * M12 * (M24 - M34) - s34_1sq * (M12 + M13))
+           - s34_1sq * (s34_1sq + M43 * M34)
+           + B * (M43 * M11 * (M24 - M34) - s34_1sq * (M11 - M23 + M33 + M44)))           # (b11)
+    s34_2 = Gam / (B * ((M24 - M34) * M43 - 3.0 * s34_1sq))                               # (b10)
+    z = np.zeros_like(B)
+    s0 = np.stack([B, z, z, z], axis=-1).astype(complex)
+    s1 = np.stack([z.astype(complex), z.astype(complex), s34_1, -s34_1], axis=-1)
+    s2 = np.stack([s1_2, s2_2, s34_2, s34_2], axis=-1).astype(complex)
+    return SmallK(s0, s1, s2)
+
+
+def small_k_coefficients(mu, x1, d, A, B, D, D_p, D_T, D_pp, L, lam, eta, zeta_U, source="derived"):
+    """s_n^(0), s_n^(1), s_n^(2), n = 1..4, of Eq. (2.14.1) (Appendix B ordering; see SmallK).
+
+    source:
+      "derived"     -- perturbation theory (small_k_from_matrices) on the derived matrices;
+      "printed"     -- perturbation theory on the printed 2.6-2.8;
+      "appendix_b"  -- Appendix B's closed forms (b2, b7, b8, b10, b11) with Appendix B's own
+                       element lists (b5, b6, b7.0, b9, b12) exactly as printed.
+    The closed forms b2, b8, b10-b11 are right as formulas (they equal the perturbation theory
+    for any matrices with the structure of 2.6-2.8); "appendix_b" differs from "printed" only
+    through b12's M44 (twice 2.8), which doubles the viscous part of the sound damping s3,4^(2).
+    """
+    args = (mu, x1, d, A, B, D, D_p, D_T, D_pp, L, lam, eta, zeta_U)
+    if source == "derived":
+        return small_k_from_matrices(*longitudinal_matrices(*args, variant="derived"))
+    if source == "printed":
+        return small_k_from_matrices(*longitudinal_matrices(*args, variant="printed"))
+    if source == "appendix_b":
+        return appendix_b_formulas(*appendix_b_matrices(*args))
+    raise ValueError(f"source must be 'derived', 'printed' or 'appendix_b' (got {source!r})")
+
+
+# ---------------------------------------------------------------------------------------------
+# eigenvalues and branch sorting
+# ---------------------------------------------------------------------------------------------
+def _match(pred, cur):
+    """Permute cur (..., 4) to minimise sum_i |pred_i - cur_perm(i)|^2 (all 24 permutations)."""
+    cand = cur[..., _PERMS4]                                   # (..., 24, 4)
+    cost = np.sum(np.abs(cand - pred[..., None, :]) ** 2, axis=-1)
+    best = np.argmin(cost, axis=-1)
+    return np.take_along_axis(cand, best[..., None, None], axis=-2)[..., 0, :]
+
+
+def _eigvals(k, M0, M1, M2):
+    k = np.asarray(k, dtype=float)
+    Mk = (M0[..., None, :, :] + 1j * k[:, None, None] * M1[..., None, :, :]
+          + (k ** 2)[:, None, None] * M2[..., None, :, :])
+    return np.linalg.eigvals(Mk)
+
+
+def longitudinal_modes(k, M0, M1, M2, sort=True, refine=4):
+    """Eigenvalues s_n(k) of M = M0 + i k M1 + k^2 M2, Eqs. (2.10.0)-(2.11).
+
+    ``k``: 1-D array of nonnegative, nondecreasing wave numbers; M0, M1, M2: (..., 4, 4),
+    broadcasting. Returns a complex array of shape (..., nk, 4).
+
+    sort=True orders the eigenvalues into continuous branches labelled as Appendix B:
+    [..., 0] -> s1 (tends to B), [..., 1] -> s2 (diffusive, tends to 0 as k^2),
+    [..., 2] -> s3 (sound, +i c k), [..., 3] -> s4 (sound, -i c k). Procedure: at wave numbers
+    below k_ref (a small fraction of the scales |B|/c and sqrt(|B|/|M2|)) each eigenvalue is
+    assigned to the nearest term of the small-k expansion (small_k_from_matrices), which is
+    exact as k -> 0; above k_ref the branches are followed by minimum-distance assignment
+    (all 24 permutations, sum of squared distances) to a linear prediction from the two
+    previous points, on a grid refined ``refine`` times between user points (plus a geometric
+    run-in from k_ref to the first user point). Returned values are the eigenvalues at the
+    user's k only.
+    """
+    k = _finite("k", k)
+    if k.ndim != 1 or k.size == 0:
+        raise ValueError("k must be a nonempty 1-D array of wave numbers")
+    if np.any(k < 0) or np.any(np.diff(k) < 0):
+        raise ValueError("k must be nonnegative and nondecreasing")
+    M0, M1, M2 = np.broadcast_arrays(*(np.asarray(m, dtype=float) for m in (M0, M1, M2)))
+    if M0.shape[-2:] != (4, 4):
+        raise ValueError("M0, M1, M2 must have shape (..., 4, 4)")
+    if not sort:
+        return _eigvals(k, M0, M1, M2)
+    refine = int(refine)
+    if refine < 1:
+        raise ValueError("refine must be an integer >= 1")
+
+    sk = small_k_from_matrices(M0, M1, M2)
+    B = np.abs(sk.s0[..., 0].real)
+    c = np.max(np.abs(sk.s1), axis=-1)
+    n2 = np.max(np.abs(M2), axis=(-2, -1))
+    with np.errstate(divide="ignore"):
+        kscale = np.minimum.reduce([np.ones_like(B), B / np.where(c > 0, c, np.inf) * np.ones_like(B),
+                                    np.sqrt(B / np.where(n2 > 0, n2, np.inf)) * np.ones_like(B)])
+    k_ref = float(1e-3 * np.min(kscale))            # one k_ref for the whole batch
+
+    # working grid: run-in from k_ref, then user points with `refine` substeps
+    ku = np.unique(k)
+    above = ku[ku > k_ref]
+    if above.size:
+        run_in = np.geomspace(k_ref, above[0], 24)[:-1]
+        sub = [above[:1]]
+        for a, b in zip(above[:-1], above[1:]):
+            sub.append(np.linspace(a, b, refine + 1)[1:])
+        kw = np.concatenate([run_in] + sub)
+    else:
+        kw = np.empty(0)
+    below = ku[ku <= k_ref]
+
+    out = {}
+    if below.size:
+        ev = _eigvals(below, M0, M1, M2)
+        pred = sk.evaluate(below)
+        sorted_below = _match(pred, ev)
+        for j, kk in enumerate(below):
+            out[kk] = sorted_below[..., j, :]
+    if kw.size:
+        ev = _eigvals(kw, M0, M1, M2)                  # (..., nw, 4)
+        res = np.empty_like(ev)
+        res[..., 0, :] = _match(sk.evaluate(kw[:1])[..., 0, :], ev[..., 0, :])
+        for j in range(1, kw.size):
+            if j >= 2:
+                w = (kw[j] - kw[j - 1]) / (kw[j - 1] - kw[j - 2])
+                pred = res[..., j - 1, :] + w * (res[..., j - 1, :] - res[..., j - 2, :])
+            else:
+                pred = res[..., j - 1, :]
+            res[..., j, :] = _match(pred, ev[..., j, :])
+        pos = {kk: j for j, kk in enumerate(kw)}
+        for kk in above:
+            out[kk] = res[..., pos[kk], :]
+    return np.stack([out[kk] for kk in k], axis=-2)
+
+
+# ---------------------------------------------------------------------------------------------
+# convenience: from a mixture
+# ---------------------------------------------------------------------------------------------
+class MixtureModes(NamedTuple):
+    """Longitudinal eigenvalues (..., nk, 4) (Appendix B order), transverse rate (..., nk),
+    and the reduced coefficients used."""
+
+    longitudinal: np.ndarray
+    transverse: np.ndarray
+    coefficients: object
+
+
+def modes_for_mixture(mix, k, variant="derived", **coefficient_options):
+    """Longitudinal eigenvalues (2.10.0) and transverse decay rate (2.3.2) for a Mixture.
+
+    Computes the reduced coefficients with ``deltamix.transport.coefficients(mix,
+    **coefficient_options)`` and feeds them to ``longitudinal_matrices(..., variant)`` and
+    ``longitudinal_modes``.
+    """
+    from .transport import coefficients
+    co = coefficients(mix, **coefficient_options)
+    mu = np.asarray(mix.mu, dtype=float)
+    x1 = np.asarray(mix.x1, dtype=float)
+    d = np.asarray(mix.dim, dtype=float) if hasattr(mix, "dim") else 2.0
+    fl = lambda v: np.asarray(v, dtype=float)
+    mats = longitudinal_matrices(mu, x1, d, fl(co.A), fl(co.B), fl(co.D), fl(co.D_p), fl(co.D_T),
+                                 fl(co.D_pp), fl(co.L), fl(co.lam), fl(co.eta), fl(co.zeta_U),
+                                 variant=variant)
+    k = _finite("k", k)
+    lon = longitudinal_modes(k, *mats)
+    tr = transverse_mode(k, mu[..., None], x1[..., None], fl(co.eta)[..., None])
+    return MixtureModes(lon, tr, co)
