@@ -13,6 +13,10 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/notebooks.smk"
 
 
+localrules:
+    all,
+
+
 rule all:
     default_target: True
     input:

@@ -213,13 +213,24 @@ Path(outdir, "out.csv").write_text(f"label,transport,ip\\n{label},{info['transpo
 """
 
 
+GIT = ["git", "-c", "user.name=test", "-c", "user.email=test@localhost"]
+
+
+def _git_snapshot(root):
+    for cmd in (["init", "-q"], ["add", "-A"], ["commit", "-q", "-m", "snapshot"]):
+        assert run(GIT + cmd, cwd=root).returncode == 0
+    return run(["git", "rev-parse", "HEAD"], cwd=root).stdout.strip()
+
+
 def test_runner_writes_outputs_and_a_complete_provenance_record(tmp_path):
     root = _runner_repo(tmp_path)
     nb = _tiny_notebook(root / "nb.ipynb", WRITE_OUT)
+    head = _git_snapshot(root)
     res = run(_runner_cmd(root, nb, "ok"), cwd=root, timeout=120)
     assert res.returncode == 0, res.stderr[-3000:]
     out = root / "figures" / "out.csv"
     prov = json.loads((root / "figures" / "ok.provenance.json").read_text())
+    assert prov["git"] == {"commit": head, "dirty": False, "tree_dirty": False}
     assert prov["outputs"] == {"figures/out.csv": sha256(out)}
     assert prov["parameters"] == {"label": "ok"}
     assert prov["inputs"] == {"nb.ipynb": sha256(nb)}
@@ -227,9 +238,19 @@ def test_runner_writes_outputs_and_a_complete_provenance_record(tmp_path):
     assert prov["environment"]["packages"]["papermill"]
     assert prov["environment"]["python"].startswith(".".join(map(str, sys.version_info[:2])))
     assert prov["duration_s"] > 0 and prov["end"] >= prov["start"]
-    assert set(prov["git"]) == {"commit", "dirty"}
     assert (root / "results" / "notebooks" / "ok.ipynb").exists()
     assert list((root / "results" / "tmp").iterdir()) == []
+
+
+def test_provenance_marks_a_run_from_uncommitted_sources_dirty(tmp_path):
+    root = _runner_repo(tmp_path)
+    nb = _tiny_notebook(root / "nb.ipynb", WRITE_OUT)
+    _git_snapshot(root)
+    (root / "config.yaml").write_text("x: 2\n")          # an input differs from the commit
+    res = run(_runner_cmd(root, nb, "dirty"), cwd=root, timeout=120)
+    assert res.returncode == 0, res.stderr[-3000:]
+    prov = json.loads((root / "figures" / "dirty.provenance.json").read_text())
+    assert prov["git"]["dirty"] is True and prov["git"]["tree_dirty"] is True
 
 
 @pytest.mark.parametrize("body, why", [
@@ -320,9 +341,7 @@ def e2e(tmp_path_factory):
             continue  # start from nothing
         (root / f).parent.mkdir(parents=True, exist_ok=True)
         shutil.copy2(REPO / f, root / f)
-    git = ["git", "-c", "user.name=e2e", "-c", "user.email=e2e@localhost"]
-    for cmd in (["init", "-q"], ["add", "-A"], ["commit", "-q", "-m", "e2e snapshot"]):
-        assert run(git + cmd, cwd=root).returncode == 0
+    _git_snapshot(root)
     profile = ["--workflow-profile", "workflow/profiles/default", "--cores", "2"]
     t0 = time.perf_counter()
     full = run([*SNAKEMAKE, *profile], cwd=root, timeout=900)
@@ -360,7 +379,7 @@ def test_provenance_names_commit_rule_parameters_and_hashes(e2e):
     ns = _common_helpers(REPO)
     for name in CONFIG["targets"]:
         prov = json.loads((e2e.root / f"figures/{name}.provenance.json").read_text())
-        assert prov["git"] == {"commit": head, "dirty": False}, name
+        assert prov["git"] == {"commit": head, "dirty": False, "tree_dirty": False}, name
         assert prov["rule"] == name and prov["notebook"] == CONFIG["figures"][name]["notebook"]
         assert prov["parameters"] == ns["entry_params"](name)
         assert prov["config"]["sha256"] == sha256(e2e.root / "config/config.yaml")

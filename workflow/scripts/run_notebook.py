@@ -111,17 +111,20 @@ def _git(*args):
     return out.stdout.strip()
 
 
-def git_state():
-    """Commit of the work tree and whether its tracked sources differ from it.
+def git_state(sources):
+    """Commit of the work tree; whether this output's sources differ from it.
 
-    ``figures/`` is left out of the dirty check: it holds this workflow's own outputs,
-    which other jobs of the same run may be replacing at that moment.
+    ``dirty``: some file in ``sources`` (the rule's inputs, the config, the workflow) is
+    modified or untracked, so the commit alone does not reproduce this output.
+    ``tree_dirty``: any tracked file outside ``figures/`` is modified (``figures/`` holds
+    this workflow's own outputs, which other jobs of the same run may be replacing).
     """
     commit = _git("rev-parse", "HEAD")
     if commit is None:
-        return {"commit": None, "dirty": None}
-    status = _git("status", "--porcelain", "--untracked-files=no", "--", ".", ":(exclude)figures")
-    return {"commit": commit, "dirty": bool(status)}
+        return {"commit": None, "dirty": None, "tree_dirty": None}
+    status = _git("status", "--porcelain", "--", *sorted(set(map(str, sources))))
+    tree = _git("status", "--porcelain", "--untracked-files=no", "--", ".", ":(exclude)figures")
+    return {"commit": commit, "dirty": bool(status), "tree_dirty": bool(tree)}
 
 
 def environment():
@@ -220,7 +223,8 @@ def main(argv=None):
     start_wall = _dt.datetime.now(_dt.timezone.utc)
     t0 = time.perf_counter()
     try:
-        git = git_state()
+        git = git_state([*args.inputs, args.notebook, args.config, __file__,
+                         REPO / "Snakefile", REPO / "workflow"])
         execute(args.notebook, executed, {**parameters, "outdir": str(outdir)},
                 cwd=Path(args.notebook).resolve().parent)
         written = {p.relative_to(outdir) for p in outdir.rglob("*") if p.is_file()}
