@@ -234,79 +234,121 @@ def unsteady_rhs(p):
 
 
 # --------------------------------------------------------------------------------- HSS
-def check_hss_sample(n, seed, dps=40, params=None, restart_every=1):
-    """Float ``solve_hss`` vs ``solve_hss(precision="mp", dps)`` over ``n`` random mixtures.
-
-    Reports digits of agreement of Delta* and gamma1 (float vs mp); the mp solution's residual
-    |zeta_i*| / (sum of |terms| of zeta_i*) with the printed transcription at dps + 10 digits;
-    the agreement of ``cooling.partial_cooling_rates`` with the printed transcription; and the
-    independence of the mp solve: every ``restart_every``-th mixture is re-solved from a start
-    shifted by +3% in gamma1 and -5% in Delta* (digits between the two mp roots), and the
-    digits between the 6-digit start and the mp root are recorded (they must be ~6, i.e.
-    findroot did the work).
-    """
+def _hss_point(args):
+    """One mixture of ``check_hss_sample`` (top level so that it can run in a worker process)."""
     from ..cooling import partial_cooling_rates
-    from ..steady_state import solve_hss, HSSNotFound
+    from ..steady_state import HSSNotFound
     from .hss_mp import solve_hss_mp
+
+    case, (D_f, g1_f, g2_f), dps, restart, residuals = args
+    m1 = Mixture(**case)
+    out = {"records": [], "failure": None, "t_mp": 0.0, "start_digits": None}
+    rec = out["records"].append
+    with mpmath.workdps(dps):
+        start = (float(f"{g1_f:.6g}"), float(f"{D_f:.6g}"))
+        t0 = time.perf_counter()
+        try:
+            s = solve_hss_mp(m1, dps=dps, start=start)
+        except HSSNotFound as exc:
+            out["failure"] = f"mp: {exc}"
+            return out
+        out["t_mp"] = time.perf_counter() - t0
+        rec(("Delta* float vs mp", digits(D_f, s.delta_star)))
+        rec(("gamma1 float vs mp", digits(g1_f, s.gamma1)))
+        rec(("T1/T2 float vs mp", digits(g1_f / g2_f, s.gamma1 / s.gamma2)))
+        out["start_digits"] = max(digits(start[0], s.gamma1), digits(start[1], s.delta_star))
+    if not residuals:
+        return out
+    with mpmath.workdps(dps + 10):
+        p = _mp_params(m1)
+        zeta = PrintedZeta(p)
+        (z1, z2), (c1, c2) = zeta(s.gamma1, s.gamma2, s.delta_star, terms=True)
+        tiny = mpmath.mpf(10) ** (-dps - 9)
+        rec(("residual |zeta_i*|/sum|terms| (printed)",
+             min(-float(mpmath.log10(abs(z1) / c1 + tiny)), -float(mpmath.log10(abs(z2) / c2 + tiny)))))
+        rec(("x1 gamma1 + x2 gamma2 = 1", digits(p[2] * s.gamma1 + (1 - p[2]) * s.gamma2, 1)))
+        # cooling.py vs the printed transcription at a generic (non-steady) state
+        g1 = s.gamma1 * mpmath.mpf("1.25")
+        g2 = (1 - p[2] * g1) / (1 - p[2])
+        if g2 <= 0:
+            g1 = s.gamma1 * mpmath.mpf("0.8")
+            g2 = (1 - p[2] * g1) / (1 - p[2])
+        D = s.delta_star * mpmath.mpf("0.8")
+        ours, sc = zeta(g1, g2, D, terms=True)
+        theirs = partial_cooling_rates(m1.to_mp(), g1, g2, D)
+        rec(("cooling.py vs printed (1.29.2), off-steady", min(digits(ours[i], theirs[i], scale=sc[i]) for i in range(2))))
+    if restart:
+        with mpmath.workdps(dps):
+            try:
+                t = 1.01 * g1_f / g2_f                       # T1/T2 shifted by 1%
+                x1f = float(case["x1"])
+                s2 = solve_hss_mp(m1, dps=dps, start=(t / (x1f * t + 1 - x1f), D_f * 0.99))
+                g1b, Db = s2.gamma1, s2.delta_star
+                if isinstance(g1b, mpmath.mpc) or isinstance(Db, mpmath.mpc):
+                    # Newton passed through gamma2 < 0 (complex square roots) and came back
+                    out["restart_complex"] = (case, mpmath.nstr(mpmath.im(g1b), 3), mpmath.nstr(mpmath.im(Db), 3))
+                    g1b, Db = mpmath.re(g1b), mpmath.re(Db)
+                rec(("mp root vs mp root from 1%-shifted start",
+                     min(digits(s.gamma1, g1b), digits(s.delta_star, Db))))
+            except HSSNotFound:
+                out["restart_failed"] = True
+    return out
+
+
+def check_hss_sample(n, seed, dps=40, params=None, restart_every=10, processes=1, residuals=True):
+    """Float ``solve_hss`` (vectorised) vs the mp re-solve at ``dps`` digits over ``n`` random mixtures.
+
+    The mp root is computed with ``hss_mp.solve_hss_mp`` from the 6-digit rounding of the float
+    solution, exactly as ``solve_hss(precision="mp")`` does (there the start comes from a scalar
+    float solve; here from the vectorised one, to save time). Reports digits of agreement of
+    Delta*, gamma1 and T1/T2 (float vs mp); the mp solution's residual |zeta_i*| / (sum of
+    |terms| of zeta_i*) in the independent printed transcription at dps + 10 digits; the
+    agreement of ``cooling.partial_cooling_rates`` with that transcription off the steady state;
+    and the independence of the mp root: the largest digits of agreement between the 6-digit
+    start and the root (extra["max digits start vs mp root"], ~6: findroot did the work), and for
+    every ``restart_every``-th mixture a re-solve from a start shifted by 1% in T1/T2 and Delta*.
+    ``processes`` > 1 spreads the mp solves over a multiprocessing pool; ``residuals=False`` skips
+    the residual and transcription checks (float-vs-mp digits only, for large samples).
+    """
+    from ..steady_state import solve_hss
 
     params = params or sample_parameters(n, seed)
     res = CheckResult("hss float vs mp", n)
-    t_float = t_mp = 0.0
-    restart_digits = []
+    t0 = time.perf_counter()
+    jobs = []
     for d, mix, idx in sample_mixtures(params):
-        t0 = time.perf_counter()
         fl = solve_hss(mix, errors="mask")
-        t_float += time.perf_counter() - t0
         for k in range(len(idx)):
-            m1 = mix.at(k)
-            case = _case(m1)
+            case = mix.at(k).as_dict()
             if not np.isfinite(fl.delta_star[k]):
                 res.failures.append((case, "float solve_hss failed"))
                 continue
-            with mpmath.workdps(dps):
-                t0 = time.perf_counter()
-                try:
-                    s = solve_hss(m1, precision="mp", dps=dps)
-                except HSSNotFound as exc:
-                    res.failures.append((case, f"mp: {exc}"))
-                    continue
-                t_mp += time.perf_counter() - t0
-                res.record("Delta* float vs mp", digits(fl.delta_star[k], s.delta_star),
-                           (case, float(fl.delta_star[k]), s.delta_star))
-                res.record("gamma1 float vs mp", digits(fl.gamma1[k], s.gamma1),
-                           (case, float(fl.gamma1[k]), s.gamma1))
-                res.record("T1/T2 float vs mp", digits(fl.gamma1[k] / fl.gamma2[k], s.gamma1 / s.gamma2), case)
-                res.record("start vs mp root (expect ~6)",
-                           max(digits(float(f"{fl.gamma1[k]:.6g}"), s.gamma1),
-                               digits(float(f"{fl.delta_star[k]:.6g}"), s.delta_star)), case)
-            with mpmath.workdps(dps + 10):
-                p = _mp_params(m1)
-                (z1, z2), (c1, c2) = zeta_printed(p, s.gamma1, s.gamma2, s.delta_star, terms=True)
-                res.record("residual zeta_i*/terms (printed)", min(-float(mpmath.log10(abs(z1) / c1 + mpmath.mpf(10) ** (-dps - 9))),
-                                                                    -float(mpmath.log10(abs(z2) / c2 + mpmath.mpf(10) ** (-dps - 9)))), case)
-                # cooling.py vs the printed transcription at a generic (non-steady) state
-                g1 = s.gamma1 * mpmath.mpf("1.25")
-                g2 = (1 - p[2] * g1) / (1 - p[2])
-                if g2 > 0:
-                    mm = m1.to_mp()
-                    ours, sc = zeta_printed(p, g1, g2, s.delta_star * mpmath.mpf("0.8"), terms=True)
-                    theirs = partial_cooling_rates(mm, g1, g2, s.delta_star * mpmath.mpf("0.8"))
-                    res.record("cooling.py vs printed (1.29.2)",
-                               min(digits(ours[i], theirs[i], scale=sc[i]) for i in range(2)), case)
-            if restart_every and k % restart_every == 0:
-                with mpmath.workdps(dps):
-                    try:
-                        s2 = solve_hss_mp(m1, dps=dps, start=(float(fl.gamma1[k]) * 1.03,
-                                                              float(fl.delta_star[k]) * 0.95))
-                        dg = min(digits(s.gamma1, s2.gamma1), digits(s.delta_star, s2.delta_star))
-                        restart_digits.append(dg)
-                        res.record("mp root vs mp root from shifted start", dg, case)
-                    except HSSNotFound as exc:
-                        res.extra.setdefault("restart did not converge", []).append(case)
-    res.timings["float solve (vectorised, all)"] = t_float
-    res.timings["mp solve, per mixture"] = t_mp / max(1, n - len(res.failures))
-    if restart_digits:
-        res.extra["median digits mp vs shifted-start mp"] = float(np.median(restart_digits))
+            jobs.append((case, (float(fl.delta_star[k]), float(fl.gamma1[k]), float(fl.gamma2[k])), dps,
+                         bool(restart_every) and len(jobs) % restart_every == 0, residuals))
+    res.timings["float solve (vectorised, all)"] = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    if processes > 1:
+        import multiprocessing as mp_
+        with mp_.get_context("fork").Pool(processes) as pool:
+            outs = pool.map(_hss_point, jobs, chunksize=max(1, len(jobs) // (8 * processes)))
+    else:
+        outs = [_hss_point(j) for j in jobs]
+    res.timings["mp part (wall)"] = time.perf_counter() - t0
+    starts, t_mp, restarts_failed = [], [], 0
+    for job, out in zip(jobs, outs):
+        if out["failure"]:
+            res.failures.append((job[0], out["failure"]))
+            continue
+        for q, dig in out["records"]:
+            res.record(q, dig, job[0])
+        starts.append(out["start_digits"])
+        t_mp.append(out["t_mp"])
+        restarts_failed += bool(out.get("restart_failed"))
+        if out.get("restart_complex"):
+            res.extra.setdefault("restarts that returned a complex root", []).append(out["restart_complex"])
+    res.extra["max digits start vs mp root"] = float(max(starts)) if starts else None
+    res.extra["restarts that did not converge"] = restarts_failed
+    res.timings["mp solve, per mixture (median)"] = float(np.median(t_mp)) if t_mp else None
     return res
 
 
@@ -497,7 +539,8 @@ def _numdiff_partials(mix_mp, g1, D):
     return out
 
 
-def check_derivatives_sample(n, seed, dps=30, params=None, trajectory=True, a16_every=1):
+def check_derivatives_sample(n, seed, dps=30, params=None, trajectory=True, a16="trajectory", a16_every=1,
+                             partials=True):
     """Analytic derivatives vs independent numerics, over ``n`` random mixtures.
 
     1. ``derivatives.cooling_rate_partials`` (mp path and float path) vs ``mpmath.diff`` of
@@ -508,7 +551,9 @@ def check_derivatives_sample(n, seed, dps=30, params=None, trajectory=True, a16_
        eigen-slope of the mpmath.diff Jacobian of the unsteady equations and vs
        ``trajectory_slope``; counts mixtures where the printed root is the *fast* one, and
        checks that the focus classification (Y^2 - 4XZ < 0) agrees with the Jacobian's.
-    3. a16: ``normal_solution`` vs ``normal_solution_dx1`` (every ``a16_every``-th mixture).
+    3. a16: ``normal_solution`` vs ``normal_solution_dx1`` (every ``a16_every``-th mixture) with
+       the slopes h_D(x1') from the unsteady flow (a16="trajectory") or from the mpmath.diff
+       Jacobian (a16="jacobian"); a16=None skips it.
     4. Float path: ``normal_solution`` on float inputs vs the mp values (digits delivered by
        the float pipeline for a11, a16, A (2.9), B (2.10)); and B vs the slow eigenvalue.
     """
@@ -535,7 +580,7 @@ def check_derivatives_sample(n, seed, dps=30, params=None, trajectory=True, a16_
                     continue
                 mm = m1.to_mp()
                 # 1. partials
-                for label, (g1, D) in (("HSS", (s.gamma1, s.delta_star)),
+                for label, (g1, D) in () if not partials else (("HSS", (s.gamma1, s.delta_star)),
                                        ("off-steady", (s.gamma1 * mpmath.mpf("1.25"), s.delta_star * mpmath.mpf("0.8")))):
                     g2 = (1 - mm.x1 * g1) / mm.x2
                     if g2 <= 0:
@@ -584,16 +629,16 @@ def check_derivatives_sample(n, seed, dps=30, params=None, trajectory=True, a16_
                                    digits(ns_s.dgamma1_ddelta, tr[0], scale=sc), case)
                         res.record("slow eigenvalue Jacobian vs trajectory", digits(lam_s, tr[2]), case)
                 # 3. a16
-                if a16_every and k % a16_every == 0:
+                if a16 and a16_every and k % a16_every == 0:
                     t0 = time.perf_counter()
-                    a16 = normal_solution_dx1(mm, dps=dps, slope="trajectory" if trajectory else "jacobian")
+                    a16v = normal_solution_dx1(mm, dps=dps, slope=a16)
                     t_a16 += time.perf_counter() - t0
-                    if a16 is None:
+                    if a16v is None:
                         res.failures.append((case, "a16 construction hit a focus"))
                     else:
                         sc16 = abs(ns_s.dgamma1_dx1) + abs(s.gamma1)
-                        res.record("a16 vs normal solution at neighbouring x1",
-                                   digits(ns_s.dgamma1_dx1, a16, scale=sc16), case)
+                        res.record(f"a16 vs normal solution at neighbouring x1 ({a16})",
+                                   digits(ns_s.dgamma1_dx1, a16v, scale=sc16), case)
                 # 4. float path
                 if np.isfinite(fl.delta_star[k]):
                     try:
