@@ -151,8 +151,8 @@ figures:
         fig1b: {fixed: {x1: 0.5, diameter_ratio: 0.2, mass_ratio: 0.5}, alpha: alpha}
         fig1c: {fixed: {x1: 0.2, diameter_ratio: 1.0, mass_ratio: 1.0, alpha22: 0.9}, alpha: alpha11, alpha12_rule: mean}
 
-  # DSMC family (notebooks written with lib/deltamix/dsmc.py). `params` is chosen from
-  # `param_sets[dsmc_set]`; `resources_by_set` likewise.
+  # DSMC family (notebooks to be written against deltamix.dsmc.simulate_hss, whose keyword
+  # names the parameters use). `params` is `param_sets[dsmc_set]`; `resources_by_set` likewise.
   fig_dsmc_hss:
     notebook: notebooks/fig_dsmc_hss.ipynb
     caption: DSMC of the HSS (T1/T2 and Delta*) versus the Maxwellian theory
@@ -165,8 +165,9 @@ figures:
         mass_ratio: 4.0
         alphas: [0.5, 0.9]
         n_particles: 2000
-        collisions_per_particle: 200
+        n_collisions_per_particle: 200
         n_replicas: 2
+        n_workers: 1      # = threads of the rule
         seed: 20260
       reference:
         dim: 2
@@ -175,8 +176,9 @@ figures:
         mass_ratio: 4.0
         alphas: [0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9]
         n_particles: 100000
-        collisions_per_particle: 5000
+        n_collisions_per_particle: 5000
         n_replicas: 16
+        n_workers: 16     # = threads of the rule
         seed: 20260
     resources_by_set:
       ci: {threads: 1, mem_mb: 2000, runtime: 10}
@@ -194,8 +196,9 @@ figures:
           fig1a: {fixed: {x1: 0.5, diameter_ratio: 2.0, mass_ratio: 4.0}, alpha: alpha}
           fig1b: {fixed: {x1: 0.5, diameter_ratio: 0.2, mass_ratio: 0.5}, alpha: alpha}
         n_particles: 2000
-        collisions_per_particle: 200
+        n_collisions_per_particle: 200
         n_replicas: 2
+        n_workers: 1      # = threads of the rule
         seed: 20261
       reference:
         dim: 2
@@ -205,8 +208,9 @@ figures:
           fig1b: {fixed: {x1: 0.5, diameter_ratio: 0.2, mass_ratio: 0.5}, alpha: alpha}
           fig1c: {fixed: {x1: 0.2, diameter_ratio: 1.0, mass_ratio: 1.0, alpha22: 0.9}, alpha: alpha11, alpha12_rule: mean}
         n_particles: 100000
-        collisions_per_particle: 5000
+        n_collisions_per_particle: 5000
         n_replicas: 16
+        n_workers: 16     # = threads of the rule
         seed: 20261
     resources_by_set:
       ci: {threads: 1, mem_mb: 2000, runtime: 10}

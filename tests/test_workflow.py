@@ -294,6 +294,39 @@ def test_sigterm_during_a_run_leaves_no_output(tmp_path):
     assert list((root / "results" / "tmp").iterdir()) == []
 
 
+def test_sigkill_leaves_no_output_and_the_next_run_clears_its_debris(tmp_path):
+    """SIGKILL cannot be handled: the temporary directory stays, figures/ stays untouched,
+    and the next run of the same entry removes the debris and succeeds."""
+    root = _runner_repo(tmp_path)
+    body = """
+        from pathlib import Path
+        import time
+        Path(outdir, 'out.csv').write_text('partial')
+        if label == 'slow':
+            time.sleep(60)
+    """
+    nb = _tiny_notebook(root / "nb.ipynb", body)
+    cmd = _runner_cmd(root, nb, "kill")
+    proc = subprocess.Popen(cmd[:-1] + ["slow"], cwd=root, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL, start_new_session=True)
+    try:
+        deadline = time.monotonic() + 60
+        while not list((root / "results").glob("tmp/*/out.csv")):
+            assert time.monotonic() < deadline and proc.poll() is None, "notebook never started"
+            time.sleep(0.1)
+        os.killpg(proc.pid, signal.SIGKILL)      # runner and its kernel
+        proc.wait(timeout=30)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+    assert not (root / "figures").exists() or not any((root / "figures").rglob("*"))
+    assert len(list((root / "results" / "tmp").iterdir())) == 1      # the debris
+    res = run(cmd, cwd=root, timeout=120)
+    assert res.returncode == 0, res.stderr[-3000:]
+    assert (root / "figures" / "out.csv").read_text() == "partial"
+    assert list((root / "results" / "tmp").iterdir()) == []
+
+
 @pytest.mark.slow
 def test_many_kernels_started_at_once_all_run_over_private_ipc_sockets(tmp_path):
     """The kernel start-up race guard (run_notebook.py docstring): 2 rounds of 6 notebooks

@@ -219,6 +219,10 @@ def main(argv=None):
     os.environ.setdefault("SOURCE_DATE_EPOCH", "0")  # reproducible PDF metadata
 
     TMP_ROOT.mkdir(parents=True, exist_ok=True)
+    # debris of an earlier run of this entry killed by SIGKILL (Snakemake's lock on the
+    # working directory means no other run of this entry is going on now)
+    for stale in TMP_ROOT.glob(f"{args.name}-*"):
+        shutil.rmtree(stale, ignore_errors=True)
     outdir = Path(tempfile.mkdtemp(prefix=f"{args.name}-", dir=TMP_ROOT))
     start_wall = _dt.datetime.now(_dt.timezone.utc)
     t0 = time.perf_counter()
