@@ -52,10 +52,6 @@ def test_delta_star_mono_float_is_accurate_to_1e_14_away_from_the_elastic_limit(
         assert abs(delta_star_mono(a) - float(ref)) <= 1e-14 * float(ref)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "cooling.delta_star_mono evaluates [-sqrt(2 pi) a + sqrt(2 pi a^2 + 8(1-a^2))]/4 literally: the "
-    "two terms cancel as a -> 1 (relative error ~1e-16/(1-a), 1e-14 at a = 0.99, 1e-10 at 1-1e-6). "
-    "Fix: the equivalent 2(1-a^2)/[sqrt(2 pi) a + sqrt(2 pi a^2 + 8(1-a^2))], with 1-a^2 = (1-a)(1+a)"))
 def test_delta_star_mono_float_is_accurate_to_1e_14_near_the_elastic_limit():
     for a in [0.99, 1 - 1e-6]:
         with mpmath.workdps(30):
@@ -82,7 +78,7 @@ def test_eq_1_29_2_reduces_to_eq_n2_for_mechanically_equivalent_particles(d):
 @pytest.mark.parametrize("d", [2, 3])
 def test_hss_of_mechanically_equivalent_particles_is_the_monocomponent_state(d):
     """solve_hss gives Delta* = delta_star_mono(alpha) (closed form evaluated at 30 digits) and
-    T1 = T2 = T for m1 = m2, sigma1 = sigma2 (alpha <= 0.99; closer to 1 see the xfail below)."""
+    T1 = T2 = T for m1 = m2, sigma1 = sigma2 (alpha <= 0.99 here; alpha = 1 - 1e-6 is tested below)."""
     a = np.array([a for a in ALPHAS if a <= 0.99])
     x1 = np.linspace(0.05, 0.95, a.size)
     s = solve_hss(Mixture.common(1.0, 1.0, x1, a, dim=d))
@@ -214,7 +210,7 @@ def test_float_hss_agrees_with_mp_to_1e_10_on_2000_random_mixtures(seed):
     seed, split so that each test stays < 60 s): mass and diameter ratios 1e-2..1e2 (log-uniform),
     x1 in (0, 0.999], d in {2, 3}, alpha_ij in (0, 1) with 20% of them in [1 - 1e-4, 1 - 1e-3]
     (near-elastic). Relative agreement of Delta*, gamma1, T1/T2 better than 1e-10. Closer to the
-    elastic limit, or for x1 -> 1, the float path loses digits (see the two xfails below).
+    elastic limit, or for x1 -> 1, the float path used to lose digits (tested separately below).
     Measured cost: ~40-60 ms per mp solve (pure-Python mpmath), two processes."""
     P = checks.sample_parameters(1000, seed=seed)
     rng = np.random.default_rng(seed + 1)
@@ -229,12 +225,6 @@ def test_float_hss_agrees_with_mp_to_1e_10_on_2000_random_mixtures(seed):
         assert r.digits[q] > 10, (q, r.digits[q], r.worst[q])
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "float HSS loses ~-log10(1-alpha) digits near the elastic limit: the Delta*-independent "
-    "coefficient of zeta_i* is O(1-alpha) but is formed as (1+a)[1 - mu_ji (1+a)(1+theta_ij)/2] "
-    "from O(1) pieces; at alpha_ij = 1 - 1e-6 Delta* is only good to ~1e-9. Fix: write the bracket "
-    "as mu_ij (gamma_i - gamma_j)/gamma_i + mu_ji (1-a)(1+theta_ij)/2 with gamma1 - gamma2 = "
-    "expm1(u)/(x1 e^u + x2) from u = ln(T1/T2) (or polish near-elastic points with the mp solver)"))
 def test_float_hss_agrees_with_mp_to_1e_10_at_alpha_one_minus_1e_6():
     rng = np.random.default_rng(77)
     n = 12
@@ -250,12 +240,6 @@ def test_float_hss_agrees_with_mp_to_1e_10_at_alpha_one_minus_1e_6():
     assert worst > 10
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "the float solver zeroes G(u) = zeta1*(u, Delta0*(u)); when species 1 dominates (x2 -> 0) "
-    "zeta1* depends on T1/T2 only through the O(x2) cross collisions, so G is flat and its root "
-    "ln(T1/T2) carries an error ~1e-16/x2 (2e-11 at x1 = 1-1e-4, 1e-9 at x1 = 1-1e-6; zeta2*'s "
-    "residual is amplified the same way). x1 -> 0 is fine. Fix: zero zeta_k* of the minority "
-    "species k (smaller x_k), i.e. G = -zeta2* (sign kept) when x1 > 1/2"))
 def test_float_hss_is_well_conditioned_when_species_1_dominates():
     mix = Mixture(0.0127, 6.64, np.array([1 - 1e-4, 1 - 1e-6]), 0.28, 0.5, 0.6, dim=3)
     s = solve_hss(mix)
@@ -286,11 +270,6 @@ def test_near_elastic_mp_hss_matches_the_monocomponent_closed_form():
         assert abs(s.gamma1 - 1) < mpmath.mpf(10) ** -35
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "hss_mp.solve_hss_mp returns +D, +g1, +g2 after leaving mpmath.workdps(dps + 10), which rounds "
-    "the root to the caller's global precision (53 bits by default): solve_hss(precision='mp', "
-    "dps=40) silently returns 16-digit numbers unless the caller raised mp.dps. Fix: return "
-    "D, g1, g2 without unary + (or round inside the workdps block)"))
 def test_mp_hss_carries_the_requested_digits_at_default_global_precision():
     mix = Mixture(4.0, 2.0, 0.5, 0.7, 0.7, 0.7)
     assert mpmath.mp.dps == 15

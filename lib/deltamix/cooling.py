@@ -23,8 +23,20 @@ __all__ = [
 ]
 
 
-def pair_coefficients(gi, gj, Mi, Mj, mu_ji, alpha, cd):
-    """F_ij of Eq. (1.29.2) as a quadratic in Delta*: (c0, c1, c2) with F = c0 + c1 D + c2 D^2."""
+def _elastic_bracket(gi, gj, Mi, Mj, mu_ji, alpha, U, dg):
+    """1 - mu_ji (1+a) U/2 of Eq. (1.29.2), written without cancellation near the elastic,
+    equal-temperature limit: mu_ij (gamma_i - gamma_j)/gamma_i + mu_ji (1-a) U/2, since
+    1 - mu_ji U = mu_ij (gamma_i - gamma_j)/gamma_i. ``dg`` = gamma_i - gamma_j (may be given
+    accurately by the caller)."""
+    mu_ij = 1 - mu_ji
+    if dg is None:
+        dg = gi - gj
+    return mu_ij * dg / gi + 0.5 * mu_ji * (1 - alpha) * U
+
+
+def pair_coefficients(gi, gj, Mi, Mj, mu_ji, alpha, cd, dg=None):
+    """F_ij of Eq. (1.29.2) as a quadratic in Delta*: (c0, c1, c2) with F = c0 + c1 D + c2 D^2.
+    ``dg`` = gamma_i - gamma_j if known more accurately than the difference of the inputs."""
     sqpi = B.sqrt(B.pi(gi))
     S = gi / Mi + gj / Mj
     rS = B.sqrt(S)
@@ -32,12 +44,17 @@ def pair_coefficients(gi, gj, Mi, Mj, mu_ji, alpha, cd):
     U = th * S
     a1 = 1 + alpha
     k = 4 * cd
-    return (k * a1 * rS * (1 - 0.5 * mu_ji * a1 * U), k * sqpi * (1 - mu_ji * a1 * U),
+    return (k * a1 * rS * _elastic_bracket(gi, gj, Mi, Mj, mu_ji, alpha, U, dg),
+            k * sqpi * (1 - mu_ji * a1 * U),
             -k * 2 * mu_ji * th * rS)
 
 
-def cooling_rate_coefficients(mix, gamma1, gamma2):
-    """zeta_1*, zeta_2* of Eq. (1.29.2) as quadratics in Delta*: ((a0, a1, a2), (b0, b1, b2))."""
+def cooling_rate_coefficients(mix, gamma1, gamma2, dg12=None):
+    """zeta_1*, zeta_2* of Eq. (1.29.2) as quadratics in Delta*: ((a0, a1, a2), (b0, b1, b2)).
+    ``dg12`` = gamma1 - gamma2 if the caller knows it more accurately than the difference."""
+    dgs = {(1, 1): 0.0, (2, 2): 0.0,
+           (1, 2): dg12 if dg12 is not None else gamma1 - gamma2,
+           (2, 1): -dg12 if dg12 is not None else gamma2 - gamma1}
     cd = mix.cd
     g = {1: gamma1, 2: gamma2}
     pairs = species_pairs(mix)
@@ -47,7 +64,7 @@ def cooling_rate_coefficients(mix, gamma1, gamma2):
         for j in (1, 2):
             xj, s, mu_ji, a, Mi, Mj = pairs[(i, j)]
             w = xj * s * mu_ji
-            c = pair_coefficients(g[i], g[j], Mi, Mj, mu_ji, a, cd)
+            c = pair_coefficients(g[i], g[j], Mi, Mj, mu_ji, a, cd, dg=dgs[(i, j)])
             acc = [acc[q] + w * c[q] for q in range(3)]
         out.append(tuple(acc))
     return out[0], out[1]
@@ -65,7 +82,7 @@ def pair_term(gi, gj, Mi, Mj, mu_ji, alpha, delta, cd, derivatives=False):
     th = Mi / gi
     U = th * S                      # = 1 + theta_ij
     a1 = 1 + alpha
-    F = (a1 * rS * (1 - 0.5 * mu_ji * a1 * U)
+    F = (a1 * rS * _elastic_bracket(gi, gj, Mi, Mj, mu_ji, alpha, U, None)
          - 2 * mu_ji * delta**2 * th * rS
          + sqpi * delta * (1 - mu_ji * a1 * U))
     F = 4 * cd * F
@@ -136,6 +153,9 @@ def zeta0_mono(alpha, delta_star, dim=2):
 
 
 def delta_star_mono(alpha):
-    """Positive zero of Eq. (n2): Delta* = [-sqrt(2 pi) alpha + sqrt(2 pi alpha^2 + 8 (1-alpha^2))]/4."""
+    """Positive zero of Eq. (n2): Delta* = [-sqrt(2 pi) alpha + sqrt(2 pi alpha^2 + 8 (1-alpha^2))]/4,
+    evaluated as the equivalent 2(1-alpha^2)/[sqrt(2 pi) alpha + sqrt(2 pi alpha^2 + 8(1-alpha^2))]
+    with 1 - alpha^2 = (1-alpha)(1+alpha), which does not cancel as alpha -> 1."""
     pi = B.pi(alpha)
-    return (-B.sqrt(2 * pi) * alpha + B.sqrt(2 * pi * alpha**2 + 8 * (1 - alpha**2))) / 4
+    one_m_a2 = (1 - alpha) * (1 + alpha)
+    return 2 * one_m_a2 / (B.sqrt(2 * pi) * alpha + B.sqrt(2 * pi * alpha**2 + 8 * one_m_a2))

@@ -78,11 +78,18 @@ def _subset(m, idx):
 
 
 def _G(mix, u):
+    """G(u) = zeta_k*(u, Delta0*(u)) for the minority species k (species 1 if x1 <= 1/2, else
+    species 2 with the sign flipped, so that G increases with u = ln(T1/T2) in both cases): the
+    majority's zeta depends on T1/T2 only through the rare cross collisions, which makes its
+    zero ill-conditioned when x_k -> 0."""
     t = np.exp(u)
     g1, g2 = gammas_from_ratio(mix, t)
-    z1, z2 = cooling_rate_coefficients(mix, g1, g2)
+    dg12 = np.expm1(u) / (mix.x1 * t + mix.x2)        # gamma1 - gamma2 without cancellation
+    z1, z2 = cooling_rate_coefficients(mix, g1, g2, dg12=dg12)
     D = _delta0(mix, g1, g2, z1, z2)
-    return z1[0] + D * (z1[1] + D * z1[2]), g1, g2, D
+    G1 = z1[0] + D * (z1[1] + D * z1[2])
+    G2 = -(z2[0] + D * (z2[1] + D * z2[2]))
+    return np.where(mix.x1 <= 0.5, G1, G2), g1, g2, D
 
 
 def solve_hss(mix: Mixture, precision="float", dps=40, errors="raise", tol=1e-15, maxiter=200):

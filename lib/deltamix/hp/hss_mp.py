@@ -42,4 +42,5 @@ def solve_hss_mp(mix: Mixture, dps=40, start=None):
         res = max(abs(r) for r in eqs(g1, D))
         if res > mpmath.mpf(10) ** (-dps):
             raise HSSNotFound(f"mpmath HSS residual {mpmath.nstr(res, 3)} above 1e-{dps}")
-    return SteadyState(delta_star=+D, gamma1=+g1, gamma2=+g2)
+    # returned at the working precision (dps + 10 digits), not rounded to the global mp.dps
+    return SteadyState(delta_star=D, gamma1=g1, gamma2=g2)
