@@ -270,9 +270,12 @@ def test_mechanically_equivalent_species_behave_as_one_gas():
     for alpha >= 0.9 (-0.19% at 0.98, -0.79% at 0.9). At alpha = 0.99 (expected -0.1%) the run
     must be within 4 standard errors + 0.15% of the closed form, and at alpha = 0.9 the
     deviation must be negative and below 1.2%."""
-    for a, tol, ncpp in ((0.99, 1.5e-3, 1500), (0.9, None, 300)):
+    # relaxation at 0.99: the start (theory temperature) is 0.1% off and relaxes at a rate
+    # 0.005 per collision per particle, so 800 collisions per particle leave < 2e-5
+    for a, tol, ncpp, relax in ((0.99, 1.5e-3, 800, 800), (0.9, None, 300, None)):
         res = simulate_hss(1.0, 1.0, 0.3, a, a, a, n_particles=2000, n_replicas=6,
-                           n_collisions_per_particle=ncpp, seed=11)
+                           n_collisions_per_particle=ncpp, relax_collisions_per_particle=relax,
+                           seed=11)
         m, e = res.means, res.stderrs
         assert abs(m["T1_over_T2"] - 1) < 4 * e["T1_over_T2"]
         assert abs(m["a2_1"] - m["a2_2"]) < 4 * math.hypot(e["a2_1"], e["a2_2"])
@@ -389,3 +392,76 @@ def test_bad_input_raises_value_error_naming_parameter(kw, name):
             args[k] = kw.pop(k)
     with pytest.raises(ValueError, match=name):
         simulate_hss(**args, **kw)
+
+
+def _zeta_maxwellian(d, M, s, x, a, g, ds):
+    """Eq. (1.29.2) as printed: reduced partial cooling rates of Maxwellians. M = (m1, m2)/mbar,
+    s[i][j] = sigma_ij/sigma12, x = (x1, x2), a[i][j] = alpha_ij, g = (T1/T, T2/T), ds = Delta*."""
+    c1 = 4 * math.pi ** ((d - 1) / 2) / (d * math.gamma(d / 2))
+    c2 = 4 * math.pi ** (d / 2) / (d * math.gamma(d / 2))
+    out = []
+    for i in range(2):
+        th_i = M[i] / g[i]
+        z = 0.0
+        for j in range(2):
+            mu_ji = M[j] / (M[i] + M[j])
+            th_ij = M[i] * g[j] / (M[j] * g[i])
+            w = x[j] * s[i][j] ** (d - 1) * mu_ji
+            z += c1 * w * (1 + a[i][j]) * th_i**-0.5 * (1 + th_ij) ** 0.5 * (
+                1 - 0.5 * mu_ji * (1 + a[i][j]) * (1 + th_ij))
+            z -= c2 * w * ds * (2 * mu_ji * ds / math.sqrt(math.pi) * th_i**0.5 * (1 + th_ij) ** 0.5
+                                - 1 + mu_ji * (1 + a[i][j]) * (1 + th_ij))
+        out.append(z)
+    return np.array(out)
+
+
+@pytest.mark.parametrize("ds", [0.0, 0.6])
+def test_initial_cooling_rates_of_maxwellian_mixture_match_eq_1_29_2(ds):
+    """From Maxwellians at T1 != T2 the DSMC's dT_i/dt = -zeta_i T_i over 0.02 collisions per
+    particle (averaged over 40 independent Maxwellian samples x 60 restarts each) reproduces the
+    printed Maxwellian cooling rates (1.29.2), which are exact for Maxwellians. Tests the rates,
+    the rule and the time unit together, and the paper's formula (Delta* = 0: pure cooling;
+    Delta* = 0.6: heating dominates)."""
+    d, N = 2, 20_000
+    mu, r, x1 = 4.0, 2.0, 0.5
+    al = np.array([0.6, 0.9, 0.75])                   # alpha11, alpha22, alpha12
+    N1 = int(x1 * N)
+    M = (2 * mu / (1 + mu), 2 / (1 + mu))
+    sig = np.array([2 * r / (1 + r), 2 / (1 + r), 1.0])
+    T, ratio = 0.5, 1.5                               # sqrt(2T/mbar) = 1: nu = n sigma12^(d-1) = 1
+    g2 = 1 / (x1 * ratio + (1 - x1))
+    g = (ratio * g2, g2)
+    pref = np.array([N1**2 / (2 * N), (N - N1) ** 2 / (2 * N), N1 * (N - N1) / N]) * sig ** (d - 1) * 2.0
+    ss = np.random.SeedSequence(77)
+    dT = np.zeros((40, 2))
+    dt = np.zeros(40)
+    Ti = np.zeros((40, 2))
+    for b, child in enumerate(ss.spawn(40)):
+        c_init, c_dyn = child.spawn(2)
+        rng = np.random.default_rng(c_init)
+        v0 = np.empty((N, d))
+        v0[:N1] = rng.normal(0, math.sqrt(g[0] * T / M[0]), (N1, d))
+        v0[N1:] = rng.normal(0, math.sqrt(g[1] * T / M[1]), (N - N1, d))
+        row0 = np.zeros(K.N_COLS)
+        K.moments(v0, N1, np.array(M), row0)
+        Ti[b] = row0[K.COL_T1], row0[K.COL_T2]
+        st = c_dyn.generate_state(4, np.uint64)
+        out = np.zeros((1, K.N_COLS))
+        for _ in range(60):
+            v = v0.copy()
+            state = np.zeros(6)
+            K.run2d(v, N1, np.array(M), al, ds, pref, 1, N // 100, st, state, out)
+            dT[b] += out[0, K.COL_T1] - row0[K.COL_T1], out[0, K.COL_T2] - row0[K.COL_T2]
+            dt[b] += state[0]
+    Tm = Ti.mean(0)
+    zeta = -(dT.sum(0) / dt.sum()) / Tm                     # nu = 1
+    per_sample = -(dT / dt[:, None]) / Ti
+    se = per_sample.std(0, ddof=1) / math.sqrt(40)
+    Tmix = x1 * Tm[0] + (1 - x1) * Tm[1]
+    s = [[sig[0], 1.0], [1.0, sig[1]]]
+    a = [[al[0], al[2]], [al[2], al[1]]]
+    expected = _zeta_maxwellian(d, M, s, (x1, 1 - x1), a, (Tm[0] / Tmix, Tm[1] / Tmix),
+                                ds / math.sqrt(2 * Tmix))
+    expected = expected * math.sqrt(2 * Tmix)            # nu = sqrt(2 T) in these units
+    assert np.all(np.abs(zeta - expected) < 4 * se + 0.01 * np.abs(expected)), (zeta, expected, se)
+    assert np.all(se < 0.02 * np.abs(expected))

@@ -32,7 +32,8 @@ import numpy as np
 
 __all__ = [
     "DSMCResult", "simulate_hss", "collision_rule", "save_result", "load_result",
-    "simulate_hss_cached", "default_relaxation", "QUANTITIES",
+    "simulate_hss_cached", "default_relaxation", "temperature_relaxation_rate",
+    "integrated_autocorrelation_time", "QUANTITIES",
 ]
 
 ALGORITHM_VERSION = "dsmc-1"
@@ -84,7 +85,8 @@ class DSMCResult:
     estimate (time averages over the production samples; ratios are taken of the averages).
     ``stderrs[q]``: its standard error by batch means pooled over replicas: each replica's
     production is cut into B contiguous blocks, B = min(n_blocks, production / (10 tau_int[q])),
-    tau_int the integrated autocorrelation time (in samples) of the instantaneous series of q,
+    tau_int the integrated autocorrelation time (in samples) of the instantaneous series of q
+    (for T, Delta*, T*, collision frequency: of T, and at least 2/lambda_c from the linear theory),
     and SE = std(all R*B block estimates)/sqrt(R*B) (= ``block_stderrs``; with B = 1 it is the
     plain replica error). ``replica_stderrs[q]``: std over the R replicas / sqrt(R) (unbiased
     but noisy for few replicas). ``replica_values[q]``: the R per-replica estimates. ``time_series``: "collisions_per_particle" (S,), and (R, S)
@@ -227,13 +229,21 @@ def _delta_star_mono(alpha):
     return (-r * alpha + math.sqrt(2 * math.pi * alpha**2 + 8 * (1 - alpha**2))) / 4
 
 
+def temperature_relaxation_rate(delta_star, dim, alpha):
+    """lambda_c = Delta* (4 Delta* + sqrt(2 pi) alpha) / (2 d): linear relaxation rate of the
+    temperature, per collision per particle, of a monocomponent Maxwellian Delta-model gas.
+
+    From Eq. (n2): d Delta*/dt = Delta* nu zeta0*(Delta*)/2 (since T ~ Delta*^-2 and
+    dT/dt = -zeta0* nu T), linearised about its zero, where -d zeta0*/d Delta* =
+    sqrt(2) cd (4 Delta* + sqrt(2 pi) alpha), divided by the Maxwellian collision frequency per
+    particle d sqrt(2) cd nu. See docs/dsmc.md."""
+    return delta_star * (4 * delta_star + math.sqrt(2 * math.pi) * alpha) / (2 * dim)
+
+
 def default_relaxation(delta_star, dim, alpha):
-    """Default relaxation length in collisions per particle: 8 / lambda_c, with
-    lambda_c = Delta* (4 Delta* + sqrt(2 pi) alpha) / (2 d) the linear relaxation rate of the
-    temperature per collision per particle of a monocomponent Maxwellian Delta-model gas
-    (from Eq. (n2): d Delta*/dt = Delta* zeta0*/2 linearised at its zero, divided by the collision
-    frequency d sqrt(2) cd nu); at least 20. See docs/dsmc.md."""
-    lam = delta_star * (4 * delta_star + math.sqrt(2 * math.pi) * alpha) / (2 * dim)
+    """Default relaxation length in collisions per particle: 8 / lambda_c (at least 20), with
+    lambda_c = ``temperature_relaxation_rate``; 200 if lambda_c is not positive."""
+    lam = temperature_relaxation_rate(delta_star, dim, alpha)
     if not lam > 0:
         return 200.0
     return float(max(20.0, math.ceil(8.0 / lam)))
@@ -325,9 +335,10 @@ def _setup(p, mix):
     else:
         Ti0 = np.array([T0, T0])
     relax = p["relax_collisions_per_particle"]
+    a_eff = (N1**2 * alphas[0] + N2**2 * alphas[1] + 2 * N1 * N2 * alphas[2]) / N**2
     if relax is None:
-        a_eff = (N1**2 * alphas[0] + N2**2 * alphas[1] + 2 * N1 * N2 * alphas[2]) / N**2
         relax = default_relaxation(ds_th, d, a_eff) if delta > 0 else 0.0
+    lam_c = temperature_relaxation_rate(ds_th, d, a_eff) if delta > 0 else 0.0
     K = beta_d(d) if p["sigma_sampling"] == "kernel" else sphere_area(d)
     # rate prefactors P_t w_t sigma_t^(d-1) K (n = 1): like pairs N_i^2/(2N), unlike N1 N2/N
     pref = np.array([N1**2 / (2 * N), N2**2 / (2 * N), N1 * N2 / N]) * sig ** (d - 1) * K
@@ -336,7 +347,7 @@ def _setup(p, mix):
     n_prod = max(4, int(math.ceil(p["n_collisions_per_particle"] / p["sample_every"] - 1e-9)))
     return dict(d=d, N=N, N1=N1, N2=N2, masses=masses, sig=sig, alphas=alphas, delta=delta,
                 T0=T0, Ti0=Ti0, relax=relax, pref=pref, coll_per_sample=coll_per_sample,
-                n_relax=n_relax, n_prod=n_prod, theory=(ds_th, g1_th, g2_th))
+                n_relax=n_relax, n_prod=n_prod, theory=(ds_th, g1_th, g2_th), lam_c=lam_c)
 
 
 def _initial_velocities(rng, s, initial):
@@ -628,6 +639,11 @@ def simulate_hss(mass_ratio, diameter_ratio=None, x1=None, alpha11=None, alpha22
         # series of q (or of the quantity it is a function of), pooled over replicas
         series = ts[_TAU_SERIES[q]][:, r0 + 1:]
         tau = integrated_autocorrelation_time(series)
+        if _TAU_SERIES[q] == "T" and s["lam_c"] > 0:
+            # floor from the linear theory: the temperature's autocorrelation decays as
+            # exp(-lambda_c c) in collisions per particle c, so tau_int ~ 2/lambda_c; a short
+            # production run cannot resolve it from the data alone
+            tau = max(tau, 2.0 / (s["lam_c"] * p["sample_every"]))
         B = int(min(p["n_blocks"], max(1, s["n_prod"] // max(1.0, 10 * tau))))
         L = s["n_prod"] // B
         blocks = [_estimates(out, r0 + b * L, r0 + (b + 1) * L, s)[q]
