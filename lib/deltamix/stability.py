@@ -191,7 +191,7 @@ def small_k_from_matrices(M0, M1, M2):
     Returns SmallK ordered as Appendix B (see SmallK).
     """
     M0, M1, M2 = np.broadcast_arrays(*(np.asarray(m, dtype=float) for m in (M0, M1, M2)))
-    B = np.trace(M0, axis1=-2, axis2=-1)
+    B = np.asarray(np.trace(M0, axis1=-2, axis2=-1))
     if np.any(B == 0):
         raise ValueError("B = tr M0 must be nonzero for the small-k expansion")
     scale = np.max(np.abs(M0), axis=(-2, -1))
@@ -201,8 +201,9 @@ def small_k_from_matrices(M0, M1, M2):
     PB = M0 / B[..., None, None]
     P0 = I - PB
     Bc = B[..., None, None]
-    s1_first = 1j * np.trace(PB @ M1, axis1=-2, axis2=-1)
-    s1_second = np.trace(PB @ M2, axis1=-2, axis2=-1) - np.trace(PB @ M1 @ P0 @ M1, axis1=-2, axis2=-1) / B
+    tr = lambda X: np.asarray(np.trace(X, axis1=-2, axis2=-1))
+    s1_first = 1j * tr(PB @ M1)
+    s1_second = tr(PB @ M2) - tr(PB @ M1 @ P0 @ M1) / B
     # basis of range(P0): leading 3 left singular vectors (P0 has rank 3)
     U, _, _ = np.linalg.svd(P0)
     R = U[..., :, :3]                                   # (..., 4, 3), orthonormal columns
@@ -283,12 +284,49 @@ def small_k_coefficients(mu, x1, d, A, B, D, D_p, D_T, D_pp, L, lam, eta, zeta_U
 # ---------------------------------------------------------------------------------------------
 # eigenvalues and branch sorting
 # ---------------------------------------------------------------------------------------------
-def _match(pred, cur):
-    """Permute cur (..., 4) to minimise sum_i |pred_i - cur_perm(i)|^2 (all 24 permutations)."""
+def _match(pred, cur, with_ambiguity=False):
+    """Permute cur (..., 4) to minimise sum_i |pred_i - cur_perm(i)|^2 (all 24 permutations).
+
+    with_ambiguity: also return the runner-up assignment (best among permutations giving
+    different values) and the two costs c1 <= c2."""
     cand = cur[..., _PERMS4]                                   # (..., 24, 4)
     cost = np.sum(np.abs(cand - pred[..., None, :]) ** 2, axis=-1)
     best = np.argmin(cost, axis=-1)
-    return np.take_along_axis(cand, best[..., None, None], axis=-2)[..., 0, :]
+    out = np.take_along_axis(cand, best[..., None, None], axis=-2)[..., 0, :]
+    if not with_ambiguity:
+        return out
+    scale = 1.0 + np.max(np.abs(cur), axis=-1)
+    differs = np.max(np.abs(cand - out[..., None, :]), axis=-1) > 1e-12 * scale[..., None]
+    c1 = np.min(cost, axis=-1)
+    cost2 = np.where(differs, cost, np.inf)
+    second = np.argmin(cost2, axis=-1)
+    c2 = np.take_along_axis(cost2, second[..., None], axis=-1)[..., 0]
+    alt = np.take_along_axis(cand, second[..., None, None], axis=-2)[..., 0, :]
+    return out, alt, c1, c2
+
+
+_PAIRS = tuple(itertools.combinations(range(4), 2))
+
+
+def _exceptional_point_convention(cur, scale):
+    """Deterministic labels through exceptional points (EPs), where two branches meet and the
+    continuation is not unique. Since conj M(k) = S M(k) S with S = diag(1, 1, 1, -1), the
+    spectrum is real or in conjugate pairs. For branches a < b (stateless, applied on every
+    accepted step):
+      R1: while a, b are a conjugate pair, a has Im > 0;
+      R2: while a, b are both real and within 1e-5 (x scale) of each other -- just born from
+          an EP, or about to merge -- a has the larger real part.
+    Eigenvalues near an EP carry O(sqrt(eps)) ~ 1e-8 noise, hence the tolerances."""
+    cur = cur.copy()
+    eta = 1e-7 * scale
+    delta = 1e-5 * scale
+    for a, b in _PAIRS:
+        ca, cb = cur[..., a], cur[..., b]
+        pair = (np.abs(ca - np.conj(cb)) <= delta) & (np.abs(ca.imag) > eta)
+        both_real = (np.abs(ca.imag) <= eta) & (np.abs(cb.imag) <= eta) & (np.abs(ca - cb) <= delta)
+        swap = (pair & (ca.imag < 0)) | (both_real & (ca.real < cb.real))
+        cur[..., a], cur[..., b] = np.where(swap, cb, ca), np.where(swap, ca, cb)
+    return cur
 
 
 def _eigvals(k, M0, M1, M2):
@@ -298,10 +336,10 @@ def _eigvals(k, M0, M1, M2):
     return np.linalg.eigvals(Mk)
 
 
-def longitudinal_modes(k, M0, M1, M2, sort=True, refine=4):
+def longitudinal_modes(k, M0, M1, M2, sort=True, refine=2):
     """Eigenvalues s_n(k) of M = M0 + i k M1 + k^2 M2, Eqs. (2.10.0)-(2.11).
 
-    ``k``: 1-D array of nonnegative, nondecreasing wave numbers; M0, M1, M2: (..., 4, 4),
+    ``k``: 1-D array of nonnegative wave numbers (any order, repeats allowed); M0, M1, M2: (..., 4, 4),
     broadcasting. Returns a complex array of shape (..., nk, 4).
 
     sort=True orders the eigenvalues into continuous branches labelled as Appendix B:
@@ -312,14 +350,20 @@ def longitudinal_modes(k, M0, M1, M2, sort=True, refine=4):
     exact as k -> 0; above k_ref the branches are followed by minimum-distance assignment
     (all 24 permutations, sum of squared distances) to a linear prediction from the two
     previous points, on a grid refined ``refine`` times between user points (plus a geometric
-    run-in from k_ref to the first user point). Returned values are the eigenvalues at the
-    user's k only.
+    run-in from k_ref to the first user point); a step whose assignment is ambiguous (the
+    runner-up assignment not clearly worse, as near an exceptional point) is bisected for the
+    batch elements concerned until it is not. Where two branches meet at an exceptional point
+    the continuation is not unique; the convention is: the lower-indexed branch of a complex-
+    conjugate pair has Im > 0, and when a pair turns real it takes the larger real part
+    (see _exceptional_point_convention).
+    Returned values are the eigenvalues at the user's k only.
     """
     k = _finite("k", k)
     if k.ndim != 1 or k.size == 0:
         raise ValueError("k must be a nonempty 1-D array of wave numbers")
-    if np.any(k < 0) or np.any(np.diff(k) < 0):
-        raise ValueError("k must be nonnegative and nondecreasing")
+    if np.any(k < 0):
+        raise ValueError("k must be nonnegative (the spectrum is even in k: s_n(-k) = s_n(k) "
+                         "with s3 <-> s4)")
     M0, M1, M2 = np.broadcast_arrays(*(np.asarray(m, dtype=float) for m in (M0, M1, M2)))
     if M0.shape[-2:] != (4, 4):
         raise ValueError("M0, M1, M2 must have shape (..., 4, 4)")
@@ -359,20 +403,74 @@ def longitudinal_modes(k, M0, M1, M2, sort=True, refine=4):
         for j, kk in enumerate(below):
             out[kk] = sorted_below[..., j, :]
     if kw.size:
-        ev = _eigvals(kw, M0, M1, M2)                  # (..., nw, 4)
-        res = np.empty_like(ev)
-        res[..., 0, :] = _match(sk.evaluate(kw[:1])[..., 0, :], ev[..., 0, :])
-        for j in range(1, kw.size):
-            if j >= 2:
-                w = (kw[j] - kw[j - 1]) / (kw[j - 1] - kw[j - 2])
-                pred = res[..., j - 1, :] + w * (res[..., j - 1, :] - res[..., j - 2, :])
-            else:
-                pred = res[..., j - 1, :]
-            res[..., j, :] = _match(pred, ev[..., j, :])
-        pos = {kk: j for j, kk in enumerate(kw)}
+        bshape = M0.shape[:-2]
+        f0, f1, f2 = (m.reshape((-1, 4, 4)) for m in (M0, M1, M2))
+        start = _match(sk.evaluate(kw[:1])[..., 0, :], _eigvals(kw[:1], M0, M1, M2)[..., 0, :])
+        prev2_k, prev2, prev_k, prev = None, None, kw[0], start.reshape((-1, 4))
+        pos = {kw[0]: prev}
+        for kt in kw[1:]:
+            cur = _advance(f0, f1, f2, prev2_k, prev2, prev_k, prev, kt, 0)
+            prev2_k, prev2, prev_k, prev = prev_k, prev, kt, cur
+            pos[kt] = cur
         for kk in above:
-            out[kk] = res[..., pos[kk], :]
+            out[kk] = pos[kk].reshape(bshape + (4,))
     return np.stack([out[kk] for kk in k], axis=-2)
+
+
+_MAX_BISECT = 30       # bisection depth for an ambiguous step
+_MAX_BISECT_TIE = 12   # ... for an exact tie (it never resolves; bisect only to isolate the EP)
+
+
+def _settle_tie(out, alt):
+    """Between two assignments that tie exactly (they differ by swapping branches a < b, values
+    related by conjugation symmetry), pick the EP convention: a conjugate pair -> a has Im > 0;
+    two real values -> a has the larger real part."""
+    scale = 1.0 + np.max(np.abs(out), axis=-1)
+    diff = np.abs(out - alt) > 1e-12 * scale[:, None]
+    res = out.copy()
+    for i in range(out.shape[0]):
+        pos = np.nonzero(diff[i])[0]
+        if pos.size != 2:
+            continue
+        a, b = pos
+        for X in (out[i], alt[i]):
+            xa, xb = X[a], X[b]
+            real = abs(xa.imag) <= 1e-7 * scale[i] and abs(xb.imag) <= 1e-7 * scale[i]
+            if (real and xa.real >= xb.real) or (not real and xa.imag > 0):
+                res[i] = X
+                break
+    return res
+
+
+def _advance(M0, M1, M2, k2, s2, k1, s1, kt, depth):
+    """Branch values at kt, continuing (k2, s2), (k1, s1) (flattened batch (n, 4)). Steps whose
+    assignment is ambiguous are bisected (for the affected batch elements only) until they are
+    not (at most 2^-30 of the step; 2^-12 for an exact tie), and ties are settled by the
+    exceptional-point convention, which is
+    applied on every accepted step."""
+    ev = np.linalg.eigvals(M0 + 1j * kt * M1 + kt ** 2 * M2)
+    if k2 is None:
+        pred = s1
+    else:
+        pred = s1 + (kt - k1) / (k1 - k2) * (s1 - s2)
+    cur, alt, c1, c2 = _match(pred, ev, with_ambiguity=True)
+    tie = (c2 - c1) <= 1e-8 * c1          # exact tie: conjugation symmetry of a pair at an EP
+    amb = (c2 - c1) < 3.0 * c1            # the step is too coarse to tell branches apart
+    refine_more = amb & (depth < np.where(tie, _MAX_BISECT_TIE, _MAX_BISECT))
+    if np.any(refine_more):
+        idx = np.nonzero(refine_more)[0]
+        km = 0.5 * (k1 + kt)
+        sub = lambda x: None if x is None else x[idx]
+        mid = _advance(M0[idx], M1[idx], M2[idx], k2, sub(s2), k1, s1[idx], km, depth + 1)
+        cur[idx] = _advance(M0[idx], M1[idx], M2[idx], k1, s1[idx], km, mid, kt, depth + 1)
+    done = ~refine_more
+    settle = done & tie
+    if np.any(settle):
+        cur[settle] = _settle_tie(cur[settle], alt[settle])
+    if np.any(done):
+        scale = 1.0 + np.max(np.abs(cur[done]), axis=-1)
+        cur[done] = _exceptional_point_convention(cur[done], scale)
+    return cur
 
 
 # ---------------------------------------------------------------------------------------------
