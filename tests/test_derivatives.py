@@ -102,6 +102,27 @@ def test_a11_and_a16_match_the_slope_of_unsteady_homogeneous_trajectories():
     assert r.digits["a16 vs normal solution at neighbouring x1 (trajectory)"] > 13
 
 
+@pytest.mark.slow
+def test_generic_trajectories_approach_the_steady_point_along_the_printed_root_of_a11():
+    """The literal construction: two trajectories of the unsteady equations from far generic states
+    ((1.2, 0.9) and (0.8, 1.1) times (Delta*_s, gamma1_s)), integrated until |Delta* - Delta*_s| has
+    shrunk by 1e-7; the chords of the curve gamma1(Delta*) they trace, extrapolated to the steady
+    point from both sides, give the printed a11 root to > 10 digits, not the fast root."""
+    mix = Mixture(**CASES[0])
+    with mpmath.workdps(30):
+        s = solve_hss(mix, precision="mp", dps=40)
+        ns = normal_solution(mix.to_mp(), s, root="printed")
+        p = checks._mp_params(mix.to_mp())
+        est, tp, tm = checks.approach_slope_estimate(p, s.delta_star, s.gamma1)
+        (_, g_slow), (_, g_fast) = checks.jacobian_slopes(p, s.delta_star, s.gamma1)
+        assert checks.digits(est, ns.dgamma1_ddelta) > 10
+        assert checks.digits(est, g_fast) < 1
+        # the chords converge monotonically towards the slow root on both sides
+        for t in (tp, tm):
+            errs = [abs(c - ns.dgamma1_ddelta) for (_, _, c, _) in t]
+            assert all(b < a for a, b in zip(errs, errs[1:]))
+
+
 def test_printed_root_of_a11_is_the_slow_root_throughout_the_sampled_range():
     """Over 40000 random mixtures (issue's range, d = 2 and 3) the root printed in Eq. (a11) is
     always the slow one (the normal solution) wherever a real root exists. Where Y^2 - 4XZ < 0 the

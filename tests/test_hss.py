@@ -277,3 +277,13 @@ def test_mp_hss_carries_the_requested_digits_at_default_global_precision():
     with mpmath.workdps(60):
         ref = solve_hss_mp(mix, dps=60)
         assert checks.digits(s.delta_star, ref.delta_star) > 38
+
+
+def test_eq_1_29_2_equals_the_weak_form_quadrature_of_the_collision_integrals():
+    """zeta_i* of Eq. (1.29.2) equal -(1/(d n_i T_i)) sum_j int m_i v^2 J_ij[f_iM, f_jM] evaluated
+    by quadrature of the weak form with the direct Delta-model collision rule
+    (hp.collision_quadrature; exact for this moment), to > 22 digits at 25-digit precision, at the
+    HSS and off it, for 4 random mixtures (d = 2 and 3)."""
+    r = checks.check_cooling_quadrature(4, seed=3, dps=25)
+    assert not r.failures, r.failures[:3]
+    assert r.min_digits() > 22, r.summary()

@@ -35,8 +35,8 @@ from ..parameters import Mixture
 
 __all__ = [
     "CheckResult", "digits", "sample_parameters", "sample_mixtures", "PrintedZeta", "zeta_printed",
-    "unsteady_rhs", "jacobian_slopes", "trajectory_slope", "normal_solution_dx1",
-    "check_hss_sample", "check_derivatives_sample", "check_cooling_quadrature",
+    "unsteady_rhs", "jacobian_slopes", "trajectory_slope", "approach_slopes", "approach_slope_estimate", "normal_solution_dx1",
+    "check_hss_sample", "check_derivatives_sample", "check_cooling_quadrature", "run_all",
 ]
 
 _FIELDS = ("mass_ratio", "diameter_ratio", "x1", "alpha11", "alpha22", "alpha12")
@@ -71,6 +71,21 @@ class CheckResult:
     def min_digits(self, *qs):
         qs = qs or tuple(self.digits)
         return min(self.digits[q] for q in qs)
+
+    def as_dict(self):
+        """JSON-ready form (mpf values as strings) for the precision_report notebook."""
+        def conv(v):
+            if isinstance(v, (mpmath.mpf, mpmath.mpc)):
+                return mpmath.nstr(v, 20)
+            if isinstance(v, dict):
+                return {k: conv(x) for k, x in v.items()}
+            if isinstance(v, (list, tuple)):
+                return [conv(x) for x in v]
+            if isinstance(v, (np.floating, np.integer)):
+                return v.item()
+            return v
+        return {"name": self.name, "n": self.n, "digits": conv(self.digits), "worst": conv(self.worst),
+                "failures": conv(self.failures), "extra": conv(self.extra), "timings": conv(self.timings)}
 
     def summary(self):
         lines = [f"{self.name}: {self.n} mixtures"]
@@ -482,6 +497,59 @@ def trajectory_slope(p, D, g1, target_digits=20, direction=(1, -0.7)):
         return ss, sf, mpmath.log(ms) / H, mpmath.log(mf) / H
 
 
+def approach_slopes(p, D, g1, start=(1.2, 0.9), shrink=1e-6, dps=25, max_steps=4000):
+    """The literal construction: one trajectory of the unsteady equations from a *far* generic
+    state (D*_s start[0], gamma1_s start[1]) towards the steady point (D, g1).
+
+    Returns a list of (tau, delta, chord slope, local slope) at the times where
+    |Delta* - Delta*_s| / Delta*_s has fallen by successive factors of 10, down to ``shrink``:
+    chord = (gamma1 - gamma1_s)/(Delta* - Delta*_s), local = (d gamma1/d tau)/(d Delta*/d tau), i.e.
+    the slope of the curve gamma1(Delta*) traced by the trajectory. Both tend to the slow root of
+    (a11) as |delta|^(r-1) (r = lam_f/lam_s > 1) plus O(delta) curvature terms, so this converges
+    only for well-separated rates and moderate stiffness (the number of steps grows like
+    r ln(1/shrink)); ``trajectory_slope`` is the accurate version of the same statement.
+    """
+    with mpmath.workdps(dps):
+        f = unsteady_rhs(tuple(mpmath.mpf(v) for v in p[:6]) + (p[6],))
+        D, g1 = mpmath.findroot(lambda a, b: f(a, b), (mpmath.mpf(D), mpmath.mpf(g1)))
+        y = [D * start[0], g1 * start[1]]
+        f0 = f(*y)
+        rate = max(abs(f0[0] / (y[0] - D)), abs(f0[1] / (y[1] - g1)))
+        h = 1 / (2 * rate)
+        tol = mpmath.mpf(10) ** (-dps + 5) * min(abs(D), abs(g1))
+        out, tau, target, steps = [], mpmath.mpf(0), abs(y[0] - D) / D / 10, 0
+        while steps < max_steps:
+            y, ok = _gbs_step(f, y, h, tol)
+            if not ok:
+                raise ArithmeticError("approach_slopes: GBS step did not converge")
+            tau += h
+            steps += 1
+            rel = abs(y[0] - D) / D
+            if rel <= target:
+                fy = f(*y)
+                out.append((tau, y[0] - D, (y[1] - g1) / (y[0] - D), fy[1] / fy[0]))
+                target /= 10
+                if rel <= shrink:
+                    break
+            # the step can grow once the fast transient has decayed
+            if steps % 20 == 0:
+                h *= 2
+        return out
+
+
+def approach_slope_estimate(p, D, g1, shrink=1e-7, dps=25):
+    """d gamma1/d Delta* from two literal trajectories (``approach_slopes``) started on either side
+    of the steady point ((1.2, 0.9) and (0.8, 1.1) times (Delta*_s, gamma1_s)): the chords
+    c(delta) = g + c1 delta + O(delta^2, |delta|^(r-1)) at the last recorded delta_+ > 0 and
+    delta_- < 0 are extrapolated linearly to delta = 0. Returns (estimate, table_plus, table_minus)."""
+    tp = approach_slopes(p, D, g1, start=(1.2, 0.9), shrink=shrink, dps=dps)
+    tm = approach_slopes(p, D, g1, start=(0.8, 1.1), shrink=shrink, dps=dps)
+    with mpmath.workdps(dps):
+        (_, dp, cp, _), (_, dm, cm, _) = tp[-1], tm[-1]
+        est = (cp * dm - cm * dp) / (dm - dp)
+    return est, tp, tm
+
+
 def normal_solution_dx1(mix, dps=30, eta=None, slope="trajectory", target_digits=20):
     """(d gamma1/d x1) of Eq. (a16) from the normal solution at neighbouring x1, at fixed Delta*.
 
@@ -662,11 +730,66 @@ def mix_at_hss(fl, k):
     return SteadyState(delta_star=float(fl.delta_star[k]), gamma1=float(fl.gamma1[k]), gamma2=float(fl.gamma2[k]))
 
 
-# --------------------------------------------------------------------------------- quadrature
-def check_cooling_quadrature(*args, **kwargs):
-    """Partial cooling rates (1.29.2) vs quadrature of the weak form (hp/collision_quadrature.py)."""
+def run_all(n_hss=200, n_derivatives=8, seed=0, dps=40, processes=1, trajectory=True):
+    """The checks of this module in one call (for the precision_report notebook): returns
+    {"hss": CheckResult, "derivatives": CheckResult[, "quadrature": CheckResult]}."""
+    out = {"hss": check_hss_sample(n_hss, seed, dps=dps, processes=processes),
+           "derivatives": check_derivatives_sample(n_derivatives, seed + 1, dps=30, trajectory=trajectory,
+                                                   a16="trajectory" if trajectory else "jacobian")}
     try:
-        from . import collision_quadrature  # noqa: F401
-    except ImportError:
-        raise NotImplementedError("deltamix.hp.collision_quadrature is not available yet") from None
-    raise NotImplementedError("TODO: wire in deltamix.hp.collision_quadrature")
+        out["quadrature"] = check_cooling_quadrature(seed=seed + 2)
+    except NotImplementedError:
+        pass
+    return out
+
+
+# --------------------------------------------------------------------------------- quadrature
+def check_cooling_quadrature(n=6, seed=0, dps=30, params=None, n_hermite=3):
+    """Eq. (1.29.2) (``cooling.partial_cooling_rates``, mp path) vs the weak-form quadrature
+    ``hp.collision_quadrature.partial_cooling_rates_quadrature`` (Gauss-Hermite in the centre-of-mass
+    and transverse relative velocity, half-range Gauss in sigma.g: exact for this polynomial
+    moment, so the agreement is limited only by the working precision), at ``dps`` digits.
+
+    States: the mp HSS of each mixture and a generic off-steady state (gamma1 x 1.25 or x 0.8,
+    Delta* x 0.8 + 0.1). Digits are relative to the sum of |terms| of the printed formula (the
+    rates vanish at the HSS). Also checks the quadrature's zeta0* = x1 gamma1 zeta1* + x2 gamma2 zeta2*
+    at the HSS against 0 on the same scale.
+    """
+    from ..cooling import partial_cooling_rates
+    from ..steady_state import HSSNotFound, solve_hss
+    from .collision_quadrature import partial_cooling_rates_quadrature
+
+    params = params or sample_parameters(n, seed)
+    res = CheckResult("cooling rates (1.29.2) vs weak-form quadrature", n)
+    t_q = 0.0
+    for d, mix, idx in sample_mixtures(params):
+        for k in range(len(idx)):
+            m1 = mix.at(k)
+            case = _case(m1)
+            with mpmath.workdps(dps):
+                try:
+                    s = solve_hss(m1, precision="mp", dps=dps + 10)
+                except HSSNotFound as exc:
+                    res.failures.append((case, f"mp HSS: {exc}"))
+                    continue
+                mm = m1.to_mp()
+                zeta = PrintedZeta(_mp_params(mm))
+                g1 = s.gamma1 * mpmath.mpf("1.25")
+                if (1 - mm.x1 * g1) <= 0:
+                    g1 = s.gamma1 * mpmath.mpf("0.8")
+                states = (("HSS", s.gamma1, s.gamma2, s.delta_star),
+                          ("off-steady", g1, (1 - mm.x1 * g1) / mm.x2, s.delta_star * mpmath.mpf("0.8") + mpmath.mpf("0.1")))
+                for label, a1, a2, D in states:
+                    t0 = time.perf_counter()
+                    q = partial_cooling_rates_quadrature(mm, a1, a2, D, n_hermite=n_hermite)
+                    t_q += time.perf_counter() - t0
+                    c = partial_cooling_rates(mm, a1, a2, D)
+                    _, sc = zeta(a1, a2, D, terms=True)
+                    res.record(f"zeta_i* (1.29.2) vs quadrature ({label})",
+                               min(digits(c[i], q[i], scale=sc[i]) for i in range(2)), case)
+                    if label == "HSS":
+                        z0 = mm.x1 * a1 * q[0] + mm.x2 * a2 * q[1]
+                        res.record("quadrature zeta0* at the HSS vs 0",
+                                   digits(z0, 0, scale=mm.x1 * a1 * sc[0] + mm.x2 * a2 * sc[1]), case)
+    res.timings["quadrature (total)"] = t_q
+    return res
