@@ -293,8 +293,9 @@ def run(v, n1, masses, alphas, delta, rate_prefactor, mode, n_samples, coll_per_
     n_t1 = 0
     n_t2 = 0
     # the fractional part of the type/first-index draw picks the partner when enough bits are
-    # left (53 bits minus log2(N_a/p_t) for the first index); otherwise a fresh draw
-    use_bits = (n1 < 2 ** 13) and (n2 < 2 ** 13)
+    # left: 53 - log2(1/p_t) - log2(N_a) >= 28 bits for an index < 2^13, i.e. a partner
+    # distribution uniform to 2^-15; otherwise a fresh draw
+    small_n = (n1 < 2 ** 13) and (n2 < 2 ** 13)
     uniform = mode == MODE_UNIFORM
     for s in range(n_samples):
         vmax2[0] = _speeds2_max(v, 0, n1)
@@ -303,6 +304,7 @@ def run(v, n1, masses, alphas, delta, rate_prefactor, mode, n_samples, coll_per_
         lam = mj[0]
         c0 = mj[1]
         c1 = mj[2]
+        use_bits = small_n and min(c0, c1 - c0, 1.0 - c1) > 2.0 ** -12
         acc = 0
         cand_since = 0
         while acc < coll_per_sample:
@@ -398,6 +400,7 @@ def run(v, n1, masses, alphas, delta, rate_prefactor, mode, n_samples, coll_per_
                 lam = mj[0]
                 c0 = mj[1]
                 c1 = mj[2]
+                use_bits = small_n and min(c0, c1 - c0, 1.0 - c1) > 2.0 ** -12
         t += cand_since / lam
         n_cand_tot += cand_since
         n_acc_tot += acc
@@ -436,7 +439,7 @@ def run2d(v, n1, masses, alphas, delta, rate_prefactor, n_samples, coll_per_samp
     n_t0 = 0
     n_t1 = 0
     n_t2 = 0
-    use_bits = (n1 < 2 ** 13) and (n2 < 2 ** 13)
+    small_n = (n1 < 2 ** 13) and (n2 < 2 ** 13)   # see run
     for s in range(n_samples):
         vmax2[0] = _speeds2_max(v, 0, n1)
         vmax2[1] = _speeds2_max(v, n1, n)
@@ -444,6 +447,7 @@ def run2d(v, n1, masses, alphas, delta, rate_prefactor, n_samples, coll_per_samp
         lam = mj[0]
         c0 = mj[1]
         c1 = mj[2]
+        use_bits = small_n and min(c0, c1 - c0, 1.0 - c1) > 2.0 ** -12
         q0 = mj[3]
         q1 = mj[4]
         q2 = mj[5]
@@ -564,6 +568,7 @@ def run2d(v, n1, masses, alphas, delta, rate_prefactor, n_samples, coll_per_samp
                 lam = mj[0]
                 c0 = mj[1]
                 c1 = mj[2]
+                use_bits = small_n and min(c0, c1 - c0, 1.0 - c1) > 2.0 ** -12
                 q0 = mj[3]
                 q1 = mj[4]
                 q2 = mj[5]

@@ -36,7 +36,7 @@ __all__ = [
     "integrated_autocorrelation_time", "QUANTITIES",
 ]
 
-ALGORITHM_VERSION = "dsmc-1"
+ALGORITHM_VERSION = "dsmc-2"
 
 # steady-state quantities reported (means and standard errors)
 QUANTITIES = ("T1_over_T2", "delta_star", "T_star", "gamma1", "gamma2", "T", "T1", "T2",
