@@ -259,6 +259,14 @@ def small_k_charpoly(M0=None, M1=None, M2=None):
 
 
 
+def b1_first_order():
+    """Order k of det(M - s) with s = s0 + a k, for the generic structured matrices (Eq. b1)."""
+    G0, G1, G2 = structured_generic()
+    s0, a = sp.symbols("s0 a")
+    P = sp.expand((G0 + sp.I * k * G1 + k ** 2 * G2 - (s0 + a * k) * sp.eye(4)).det(method="berkowitz"))
+    return sp.factor(P.coeff(k, 1)), s0, a
+
+
 def appendix_b_closed_forms(M0, M1, M2):
     """Appendix B's formulas b2, b7, b8, b10, b11 in terms of the elements of (M0, M1, M2)."""
     Am, Bm = -M0[1, 0], M0[1, 1]
@@ -345,6 +353,9 @@ def main():
         dd = sp.simplify(val - mats_d[name][i - 1, j - 1])
         print(f"  {name}[{i},{j}] (App. B) - printed = {sp.factor(dp)};  (App. B) - derived = {sp.factor(dd)}")
 
+    b1, s0_, a_ = b1_first_order()
+    print("\nOrder k of det(M - s), s = s0 + a k (generic structured matrices):", b1,
+          "  [b1: s0^2 a (4 s0 - 3B)]")
     print("\nSmall-k coefficients from the characteristic polynomial, generic structured matrices")
     print("(M0 rows theta, Pi = (-A, B, 0, 0); M1: e24, e34, e43; M2: f_ij, i,j <= 3, and f44):")
     for n, vals in sorted(small_k_charpoly().items()):
