@@ -279,3 +279,31 @@ def test_bad_k_and_variant_raise_value_error(rng):
     p["B"] = 0.0
     with pytest.raises(ValueError, match="B"):
         st.small_k_coefficients(**p)
+
+
+# ---------------------------------------------------------------------------------------------
+# with the real coefficients (deltamix.transport)
+# ---------------------------------------------------------------------------------------------
+def test_modes_for_mixture_are_invariant_under_relabelling_the_species():
+    """The whole chain (HSS, transport coefficients, matrices, branches) is label-independent."""
+    from deltamix import Mixture, relabel
+    mix = Mixture([0.5, 4.0, 1.0], [0.2, 2.0, 1.0], [0.5, 0.5, 0.2], [0.5, 0.5, 0.5],
+                  [0.5, 0.5, 0.9], [0.5, 0.5, 0.7], dim=2)
+    k = np.linspace(0, 1.0, 21)
+    a = st.modes_for_mixture(mix, k)
+    b = st.modes_for_mixture(relabel(mix), k)
+    assert a.longitudinal.shape == (3, 21, 4) and a.transverse.shape == (3, 21)
+    assert np.allclose(a.longitudinal, b.longitudinal, rtol=1e-8, atol=1e-10)
+    assert np.allclose(a.transverse, b.transverse, rtol=1e-10, atol=1e-14)
+    assert np.allclose(a.longitudinal[:, 0, 0], a.coefficients.B, rtol=1e-12)
+
+
+def test_modes_for_mixture_mechanically_equivalent_limit_has_diffusive_mode_minus_D_k2_over_2():
+    from deltamix import Mixture
+    mix = Mixture.common(1.0, 1.0, 0.3, 0.7, dim=2)
+    k = np.linspace(0, 1.5, 16)
+    m = st.modes_for_mixture(mix, k)
+    D = float(m.coefficients.D)
+    assert abs(float(m.coefficients.A)) < 1e-10
+    assert np.allclose(m.longitudinal[:, 1], -0.5 * D * k ** 2, rtol=1e-8, atol=1e-12)
+    assert np.allclose(m.transverse, st.transverse_mode(k, 1.0, 0.3, m.coefficients.eta), rtol=1e-14)
