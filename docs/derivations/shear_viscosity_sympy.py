@@ -199,3 +199,33 @@ if __name__ == "__main__":
     wt, wz = check_against_library()
     print("\nmax rel. difference symbolic vs deltamix.viscosity tau_ij*: ", mpmath_str := str(wt))
     print("max difference symbolic vs deltamix.cooling (Eq. 1.29.2) zeta_i*:", str(wz))
+
+
+def check_compact_forms():
+    """The compact bracket integrals quoted in docs/shear_viscosity.md, Sec. 3 (difference must be 0)."""
+    th_i, th_j = thi, thj
+    bb = th_i * th_j / (th_i + th_j)
+    cc = th_j / (th_i + th_j)
+    a = 1 + al
+    K1c = (d - 1) / (d * th_i**2) * (2 * mu**2 * De**2 * sp.sqrt(bb)
+                                     - sp.sqrt(sp.pi) * mu * De * ((d + 2) - 2 * mu * a)
+                                     - mu * a * (2 * (d + 2) + 2 * cc - 3 * mu * a) / (2 * sp.sqrt(bb)))
+    K2c = (d - 1) / (d * th_j**2) * (2 * mu**2 * De**2 * sp.sqrt(bb) + 2 * sp.sqrt(sp.pi) * mu**2 * a * De
+                                     + mu * a * (3 * mu * a - 2 * cc) / (2 * sp.sqrt(bb)))
+    KEc = mu * (4 * mu * De**2 / sp.sqrt(bb) + 2 * sp.sqrt(sp.pi) * De * (a * mu - cc) / bb
+                + a * (mu * a - 2 * cc) / bb**sp.Rational(3, 2))
+    return [sp.simplify(x - y) for x, y in ((K1r, K1c), (K2r, K2c), (KEr, KEc))]
+
+
+if __name__ == "__main__":
+    print("compact forms of docs/shear_viscosity.md minus derived (must be [0, 0, 0]):", check_compact_forms())
+    # own_ii - cross_ii/2 (viscosity.py notation) in closed form
+    th = sp.Symbol("theta", positive=True)
+    a = 1 + al
+    rb = sp.sqrt(th / 2)
+    own = sp.Rational(1, 2) * (a * (2 * (d + 2) + 1 - sp.Rational(3, 2) * a) / (2 * rb)
+                               + sp.sqrt(sp.pi) * (d + 2 - a) * De - rb * De**2)
+    cross = a * (sp.Rational(3, 2) * a - 1) / (2 * rb) + sp.sqrt(sp.pi) * a * De + rb * De**2
+    target = a * (2 * d + 3 - 3 * al) / (2 * sp.sqrt(2 * th)) + sp.sqrt(sp.pi) / 2 * (d - 2 * al) * De \
+        - sp.sqrt(th / 2) * De**2
+    print("own_ii - cross_ii/2 minus closed form (must be 0):", sp.simplify(own - cross / 2 - target))
