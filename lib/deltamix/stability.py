@@ -17,6 +17,10 @@ printed 2.8 has -(2/d) {x1 D''*, lambda*, L*} in rows theta and Pi where the der
 Sign convention: with the kernel exp(-i k.l) a gradient becomes +i k, which fixes the sign of
 i k M1. The opposite kernel flips M1 -> -M1; the spectrum is unchanged (conjugation by
 diag(1, 1, 1, -1), i.e. w_par -> -w_par, maps M1 to -M1 and leaves M0, M2 alone).
+
+Float path only: mpmath inputs are converted to float (the eigenvalue problem is 4 x 4 and
+well conditioned away from exceptional points; the small-k closed forms of Appendix B are
+checked symbolically in tests/test_stability_matrices_derivation.py).
 """
 from __future__ import annotations
 
@@ -418,7 +422,7 @@ def longitudinal_modes(k, M0, M1, M2, sort=True, refine=2):
 
 
 _MAX_BISECT = 30       # bisection depth for an ambiguous step
-_MAX_BISECT_TIE = 12   # ... for an exact tie (it never resolves; bisect only to isolate the EP)
+_MAX_BISECT_TIE = 8    # ... for an exact tie (it never resolves; bisect only to isolate the EP)
 
 
 def _settle_tie(out, alt):
@@ -445,7 +449,7 @@ def _settle_tie(out, alt):
 def _advance(M0, M1, M2, k2, s2, k1, s1, kt, depth):
     """Branch values at kt, continuing (k2, s2), (k1, s1) (flattened batch (n, 4)). Steps whose
     assignment is ambiguous are bisected (for the affected batch elements only) until they are
-    not (at most 2^-30 of the step; 2^-12 for an exact tie), and ties are settled by the
+    not (at most 2^-30 of the step; 2^-8 for an exact tie), and ties are settled by the
     exceptional-point convention, which is
     applied on every accepted step."""
     ev = np.linalg.eigvals(M0 + 1j * kt * M1 + kt ** 2 * M2)
