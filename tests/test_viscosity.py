@@ -146,6 +146,47 @@ def test_elastic_binary_mixture_equals_chapman_cowling_first_approximation(seed)
     assert eta == pytest.approx(eta_cc, rel=1e-13)
 
 
+def ghd_dilute_taus(mix, g1, g2):
+    """Delta = 0 literature values, d = 3: the kinetic shear-viscosity collision frequencies of
+    Garzo, Hrenya & Dufty, PRE 76, 031304 (2007) (dilute limit chi_ij = 1, i.e. the inelastic
+    hard-sphere Boltzmann mixture of Garzo & Dufty 2002), as transcribed in MFIX
+    (model/GhdTheory/shear_viscosity.f, C. Hrenya's notes), written in the reduced units of
+    Eq. (1.28): nu = n sigma12^2 v0, v0 = sqrt(2T/mbar), theta_i = m_i T/(mbar T_i),
+    beta_ij = mu_ij theta_j - mu_ji theta_i.  The HCS term -zeta0/2 on the diagonal is not part
+    of tau_ii (it vanishes in the HSS)."""
+    th = {1: mix.M1 / g1, 2: mix.M2 / g2}
+    x = {1: mix.x1, 2: mix.x2}
+    mu = {(1, 2): mix.mu12, (2, 1): mix.mu21}
+    s2 = {1: mix.s11**2, 2: mix.s22**2}
+    al = {1: mix.alpha11, 2: mix.alpha22}
+    a12 = mix.alpha12
+    c = 4 * math.sqrt(math.pi) / 15
+    out = {}
+    for i, j in ((1, 2), (2, 1)):
+        S = th[i] + th[j]
+        beta = mu[(i, j)] * th[j] - mu[(j, i)] * th[i]
+        own = (x[j] * mu[(j, i)] * (1 + a12) * th[i] ** 1.5 / math.sqrt(th[j])
+               * (6 * beta / (th[i] ** 2 * math.sqrt(S)) + (9 - 3 * a12) / 2 * mu[(j, i)] / th[i] ** 2 * math.sqrt(S)
+                  + 5 / (th[i] * math.sqrt(S))))
+        out[(i, i)] = c * (x[i] * s2[i] / math.sqrt(2 * th[i]) * (9 - 3 * al[i]) * (1 + al[i]) + 2 * own)
+        out[(i, j)] = 2 * c * (x[i] * mu[(i, j)] * th[j] ** 1.5 / math.sqrt(th[i]) * (1 + a12)
+                               * (6 * beta / (th[j] ** 2 * math.sqrt(S)) + (9 - 3 * a12) / 2 * mu[(j, i)] / th[j] ** 2
+                                  * math.sqrt(S) - 5 / (th[j] * math.sqrt(S))))
+    return out[(1, 1)], out[(1, 2)], out[(2, 1)], out[(2, 2)]
+
+
+@pytest.mark.parametrize("seed", range(8))
+def test_delta_zero_limit_equals_garzo_hrenya_dufty_dilute_inelastic_mixture(seed):
+    # inelastic hard spheres (d = 3), Delta = 0, arbitrary unequal partial temperatures
+    rng = random.Random(400 + seed)
+    mix = _rand_mix(rng, 3)
+    g1, g2 = rng.uniform(0.3, 2), rng.uniform(0.3, 2)
+    ours = shear_collision_frequencies(mix, g1, g2, 0.0)
+    lit = ghd_dilute_taus(mix, g1, g2)
+    for a, b in zip(ours, lit):
+        assert a == pytest.approx(b, rel=1e-13)
+
+
 @pytest.mark.parametrize("seed", range(6))
 def test_mechanically_equivalent_particles_give_the_monocomponent_delta_model_viscosity(seed):
     rng = random.Random(100 + seed)
