@@ -307,6 +307,12 @@ def test_bad_state_variables_raise_value_error_naming_them(bad):
         shear_viscosity(mix, **kw)
 
 
+def test_nan_state_entries_propagate_instead_of_raising():
+    mix = Mixture(1.5, 1.0, 0.5, 0.9, 0.9, 0.9)
+    eta = shear_viscosity(mix, np.array([1.0, np.nan]), np.array([1.0, 1.0]), np.array([0.3, 0.3]))
+    assert np.isfinite(eta[0]) and np.isnan(eta[1])
+
+
 def test_hss_viscosity_is_invariant_under_relabelling():
     from deltamix.steady_state import solve_hss
     mix = Mixture(3.0, 1.5, 0.3, 0.7, 0.9, 0.8, dim=2)

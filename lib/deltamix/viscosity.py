@@ -36,12 +36,14 @@ __all__ = ["shear_collision_frequencies", "shear_viscosity", "pair_own", "pair_c
 
 
 def _check_inputs(gamma1, gamma2, delta_star):
+    """ValueError for gamma_i <= 0 or delta_star < 0 (NaN entries pass through, so that arrays
+    with unsolved HSS points propagate NaN instead of raising)."""
     for name, v in (("gamma1", gamma1), ("gamma2", gamma2)):
-        ok = (v > 0) if B.is_mp(v) else np.all(np.asarray(v, dtype=float) > 0)
-        if not ok:
+        bad = (v <= 0) if B.is_mp(v) else np.any(np.asarray(v, dtype=float) <= 0)
+        if bad:
             raise ValueError(f"{name} (partial temperature ratio T_i/T) must be > 0; got {v}")
-    ok = (delta_star >= 0) if B.is_mp(delta_star) else np.all(np.asarray(delta_star, dtype=float) >= 0)
-    if not ok:
+    bad = (delta_star < 0) if B.is_mp(delta_star) else np.any(np.asarray(delta_star, dtype=float) < 0)
+    if bad:
         raise ValueError(f"delta_star (Delta/sqrt(2T/mbar)) must be >= 0; got {delta_star}")
 
 
