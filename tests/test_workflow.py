@@ -10,8 +10,10 @@ from __future__ import annotations
 import csv
 import hashlib
 import json
+import math
 import os
 import re
+import resource
 import shutil
 import signal
 import subprocess
@@ -355,8 +357,22 @@ class E2E:
     root: Path
     full: subprocess.CompletedProcess
     full_s: float
+    full_cpu_s: float
     noop: subprocess.CompletedProcess
     noop_s: float
+    noop_cpu_s: float
+    load: float
+
+
+def _children_cpu():
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
+def _timed(cmd, cwd, timeout):
+    c0, t0 = _children_cpu(), time.perf_counter()
+    res = run(cmd, cwd=cwd, timeout=timeout)
+    return res, time.perf_counter() - t0, _children_cpu() - c0
 
 
 def _repository_files():
@@ -376,14 +392,12 @@ def e2e(tmp_path_factory):
         shutil.copy2(REPO / f, root / f)
     _git_snapshot(root)
     profile = ["--workflow-profile", "workflow/profiles/default", "--cores", "2"]
-    t0 = time.perf_counter()
-    full = run([*SNAKEMAKE, *profile], cwd=root, timeout=900)
-    full_s = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    noop = run([*SNAKEMAKE, *profile, "-n"], cwd=root, timeout=120)
-    noop_s = time.perf_counter() - t0
-    print(f"\nfull rebuild {full_s:.1f} s, no-op dry run {noop_s:.2f} s")
-    return E2E(root, full, full_s, noop, noop_s)
+    load = os.getloadavg()[0]
+    full, full_s, full_cpu = _timed([*SNAKEMAKE, *profile], root, 900)
+    noop, noop_s, noop_cpu = _timed([*SNAKEMAKE, *profile, "-n"], root, 120)
+    print(f"\nfull rebuild {full_s:.1f} s wall, {full_cpu:.1f} s CPU; no-op dry run "
+          f"{noop_s:.2f} s wall, {noop_cpu:.2f} s CPU (load average at start {load:.1f})")
+    return E2E(root, full, full_s, full_cpu, noop, noop_s, noop_cpu, load)
 
 
 @pytest.mark.slow
@@ -401,7 +415,19 @@ def test_second_run_has_nothing_to_do(e2e):
 
 
 @pytest.mark.slow
-def test_full_rebuild_and_noop_meet_the_time_budget(e2e):
+def test_full_rebuild_and_noop_need_no_more_cpu_than_the_budget_allows_on_2_cores(e2e):
+    """Machine-load independent half of the budget: the CPU the runs consumed fits in the wall
+    time allowed on 2 cores (2 x 60 s for the rebuild; 5 s for the single-process no-op)."""
+    assert e2e.full_cpu_s < 2 * FULL_REBUILD_BUDGET_S, f"full rebuild used {e2e.full_cpu_s:.1f} s CPU"
+    assert e2e.noop_cpu_s < NOOP_BUDGET_S, f"no-op run used {e2e.noop_cpu_s:.2f} s CPU"
+
+
+@pytest.mark.slow
+def test_full_rebuild_and_noop_meet_the_wall_time_budget(e2e):
+    cores = os.cpu_count() or 2
+    if e2e.load > cores:
+        pytest.skip(f"machine busy with other work (load {e2e.load:.1f} on {cores} cores): "
+                    f"wall times {e2e.full_s:.1f} s / {e2e.noop_s:.2f} s not comparable")
     assert e2e.full_s < FULL_REBUILD_BUDGET_S, f"full rebuild took {e2e.full_s:.1f} s"
     assert e2e.noop_s < NOOP_BUDGET_S, f"no-op run took {e2e.noop_s:.2f} s"
 
@@ -436,10 +462,14 @@ def _as_float(text):
         return None
 
 
+RTOL = 1e-12          # relative to each value ...
+ZERO_FLOOR = 1e-14    # ... plus ~45 ulp of the file's largest magnitude, for values that are
+                      # zero up to rounding (Im s of a real mode, HSS residuals)
+
+
 @pytest.mark.slow
 def test_regenerated_figure_data_equal_the_committed_csv(e2e):
     """Numbers behind every target figure, regenerated from nothing, against figures/data/."""
-    import numpy as np
     csvs = [o for o in target_outputs() if o.endswith(".csv")]
     assert csvs, "no figure data declared"
     for rel in csvs:
@@ -448,11 +478,16 @@ def test_regenerated_figure_data_equal_the_committed_csv(e2e):
         old, new = _read_csv(committed), _read_csv(e2e.root / rel)
         assert old[0] == new[0], f"{rel}: columns changed"
         assert len(old) == len(new), f"{rel}: {len(old)} rows committed, {len(new)} regenerated"
+        numbers = [abs(v) for row in old[1:] for v in map(_as_float, row)
+                   if v is not None and math.isfinite(v)]
+        scale = max(numbers, default=0.0)
         for i, (ro, rn) in enumerate(zip(old[1:], new[1:]), start=2):
             for col, a, b in zip(old[0], ro, rn):
                 fa, fb = _as_float(a), _as_float(b)
                 if fa is None or fb is None:
                     assert a == b, f"{rel}:{i} {col}: {a!r} != {b!r}"
+                elif math.isnan(fa) or math.isinf(fa):
+                    assert a == b or (math.isnan(fa) and math.isnan(fb)), f"{rel}:{i} {col}"
                 else:
-                    assert np.isclose(fb, fa, rtol=1e-12, atol=1e-300, equal_nan=True), \
+                    assert abs(fb - fa) <= RTOL * abs(fa) + ZERO_FLOOR * scale, \
                         f"{rel}:{i} {col}: committed {a}, regenerated {b}"
