@@ -1,0 +1,62 @@
+"""The point command line: exact JSON keys, modes, precision paths, and bad input."""
+import json
+import subprocess
+import sys
+
+import pytest
+
+from deltamix.transport import JSON_KEYS
+
+BASE = ["--mass-ratio", "4", "--diameter-ratio", "2", "--x1", "0.5", "--alpha", "0.5"]
+
+
+def run(*args):
+    return subprocess.run([sys.executable, "-m", "deltamix", "point", *args], capture_output=True, text=True)
+
+
+def test_point_prints_exactly_the_documented_keys():
+    r = run(*BASE)
+    assert r.returncode == 0, r.stderr
+    out = json.loads(r.stdout)
+    assert list(out) == list(JSON_KEYS) + ["Lambda"]
+    assert set(JSON_KEYS) == {"T1_over_T2", "gamma1", "gamma2", "Delta_star", "T_star", "dgamma1_dDelta",
+                              "dgamma1_dx1", "A", "B", "nu_D", "D", "D_p", "D_T", "eta", "D_pp", "L",
+                              "lambda", "zeta_U"}
+    assert out["T1_over_T2"] == pytest.approx(out["gamma1"] / out["gamma2"], rel=1e-14)
+    assert out["T_star"] == pytest.approx(out["Delta_star"] ** -2, rel=1e-14)
+
+
+def test_point_with_k_lists_four_longitudinal_modes_and_the_transverse_one():
+    r = run(*BASE, "--k", "0.1,0.5,1", "--gstar", "-2")
+    assert r.returncode == 0, r.stderr
+    out = json.loads(r.stdout)
+    assert [m["k"] for m in out["modes"]] == [0.1, 0.5, 1.0]
+    for m in out["modes"]:
+        assert len(m["longitudinal"]) == 4 and all(len(s) == 2 for s in m["longitudinal"])
+        assert m["transverse"] < 0
+
+
+def test_mp_precision_agrees_with_float_path():
+    a = json.loads(run(*BASE).stdout)
+    b = run(*BASE, "--precision", "mp", "--dps", "30")
+    assert b.returncode == 0, b.stderr
+    b = json.loads(b.stdout)
+    for k in JSON_KEYS:
+        assert b[k] == pytest.approx(a[k], rel=1e-10, abs=1e-13), k
+
+
+@pytest.mark.parametrize("args, name", [
+    (["--mass-ratio", "-1", "--diameter-ratio", "2", "--x1", "0.5", "--alpha", "0.5"], "mass_ratio"),
+    (["--mass-ratio", "1", "--diameter-ratio", "nan", "--x1", "0.5", "--alpha", "0.5"], "diameter_ratio"),
+    (["--mass-ratio", "1", "--diameter-ratio", "2", "--x1", "1", "--alpha", "0.5"], "x1"),
+    (["--mass-ratio", "1", "--diameter-ratio", "2", "--x1", "0.5", "--alpha", "1.2"], "alpha11"),
+    (["--mass-ratio", "1", "--diameter-ratio", "2", "--x1", "0.5", "--alpha", "0.5", "--alpha12", "0"], "alpha12"),
+    (BASE + ["--dim", "1"], "dim"),
+    (BASE + ["--gstar", "inf"], "gstar"),
+])
+def test_bad_input_exits_nonzero_with_a_one_line_message_naming_the_parameter(args, name):
+    r = run(*args)
+    assert r.returncode == 2
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and name in lines[0], r.stderr
+    assert r.stdout == ""
