@@ -27,7 +27,8 @@ STAMP_EDIT  := $(VENV)/.installed-editable
 KERNEL_NAME := deltamix
 KERNEL_JSON := $(VENV)/share/jupyter/kernels/$(KERNEL_NAME)/kernel.json
 PIP         := $(VPY) -m pip --disable-pip-version-check
-PIP_INSTALL := $(PIP) install --progress-bar off --require-hashes
+PIP_VERBOSITY ?= -q
+PIP_INSTALL := $(PIP) install $(PIP_VERBOSITY) --progress-bar off --require-hashes
 
 # Lock tool (only for `make lock`): uv, pinned, in a scratch venv under build/ (git-ignored).
 UV_VERSION  ?= 0.13.15
@@ -68,7 +69,7 @@ $(STAMP_LOCK): $(LOCK)
 
 $(STAMP_EDIT): $(STAMP_LOCK) pyproject.toml
 	@echo "==> installing the deltamix package (lib/deltamix) in editable mode into $(VENV)"
-	$(PIP) install --progress-bar off --no-deps --no-build-isolation -e .
+	$(PIP) install $(PIP_VERBOSITY) --progress-bar off --no-deps --no-build-isolation -e .
 	@touch $@
 
 $(KERNEL_JSON): $(STAMP_LOCK)
