@@ -21,7 +21,8 @@ from .parameters import Mixture
 __all__ = ["SteadyState", "HSSNotFound", "solve_hss", "gammas_from_ratio", "delta0_of_ratio"]
 
 LN_T_BRACKET = (-30.0, 30.0)   # scan range of ln(T1/T2)
-_SCAN_POINTS = 13
+# scan nodes in ln(T1/T2): dense where steady states lie (|ln t| < 5), sparse out to the bracket
+_SCAN = (-30.0, -12.0, -5.0, -2.0, -0.7, 0.0, 0.7, 2.0, 5.0, 12.0, 30.0)
 
 
 class HSSNotFound(RuntimeError):
@@ -72,9 +73,25 @@ def _delta0(mix, gamma1, gamma2, z1, z2):
     return np.where(np.isfinite(root), np.maximum(root, 0.0), 0.0)
 
 
+class _Frozen:
+    """The derived mixture attributes the solver's inner loop reads, computed once as arrays
+    (duck-types ``Mixture`` for ``cooling``); ``take`` restricts to the still-active points."""
+
+    _ATTRS = ("x1", "x2", "M1", "M2", "mu12", "mu21", "s11", "s22", "alpha11", "alpha22", "alpha12")
+
+    def __init__(self, mix=None, **attrs):
+        if mix is not None:
+            attrs = {a: np.asarray(getattr(mix, a), float) for a in self._ATTRS}
+            attrs["dim"], attrs["cd"] = mix.dim, mix.cd
+        self.__dict__.update(attrs)
+
+    def take(self, idx):
+        new = {a: getattr(self, a)[idx] for a in self._ATTRS}
+        return _Frozen(dim=self.dim, cd=self.cd, **new)
+
+
 def _subset(m, idx):
-    return Mixture(m.mass_ratio[idx], m.diameter_ratio[idx], m.x1[idx], m.alpha11[idx],
-                   m.alpha22[idx], m.alpha12[idx], dim=m.dim)
+    return m.take(idx)
 
 
 def _G(mix, u):
@@ -109,9 +126,10 @@ def solve_hss(mix: Mixture, precision="float", dps=40, errors="raise", tol=1e-15
     m = Mixture(*(np.atleast_1d(getattr(mix, f)).ravel() for f in
                   ("mass_ratio", "diameter_ratio", "x1", "alpha11", "alpha22", "alpha12")), dim=mix.dim)
     n = m.x1.size
+    m = _Frozen(m)
     # 1. scan ln t for sign changes of G (G -> + when species 1 is much hotter)
-    us = np.linspace(*LN_T_BRACKET, _SCAN_POINTS)
-    G = np.stack([_G(m, np.full(n, u))[0] for u in us])          # (_SCAN_POINTS, n)
+    us = np.array(_SCAN)
+    G = np.stack([_G(m, np.full(n, u))[0] for u in us])          # (len(_SCAN), n)
     s = np.sign(G)
     change = (s[:-1] < 0) & (s[1:] > 0)
     exact = s == 0
