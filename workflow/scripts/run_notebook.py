@@ -229,6 +229,9 @@ def main(argv=None):
     try:
         git = git_state([*args.inputs, args.notebook, args.config, __file__,
                          REPO / "Snakefile", REPO / "workflow"])
+        # hashed before the run: what was executed, even if a file changes meanwhile
+        inputs = {_rel(i): sha256(i) for i in sorted(set(args.inputs) | {args.notebook})}
+        config = {"path": _rel(args.config), "sha256": sha256(args.config)}
         execute(args.notebook, executed, {**parameters, "outdir": str(outdir)},
                 cwd=Path(args.notebook).resolve().parent)
         written = {p.relative_to(outdir) for p in outdir.rglob("*") if p.is_file()}
@@ -245,8 +248,8 @@ def main(argv=None):
             "executed_notebook": _rel(executed),
             "git": git,
             "parameters": parameters,
-            "config": {"path": _rel(args.config), "sha256": sha256(args.config)},
-            "inputs": {_rel(i): sha256(i) for i in sorted(set(args.inputs) | {args.notebook})},
+            "config": config,
+            "inputs": inputs,
             "runner": {"path": _rel(__file__), "sha256": sha256(__file__)},
             "environment": environment(),
             "start": start_wall.isoformat(),
