@@ -11,13 +11,16 @@ configfile: CONFIGFILE
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/notebooks.smk"
+include: "workflow/rules/index.smk"
 
 
 localrules:
     all,
+    figures_index,
 
 
 rule all:
     default_target: True
     input:
         target_outputs(),
+        "figures/README.md",

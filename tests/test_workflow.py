@@ -43,11 +43,12 @@ def outputs_of(name):
 
 
 def all_declared_outputs():
-    return {o for name in CONFIG["figures"] for o in outputs_of(name)}
+    return {o for name in CONFIG["figures"] for o in outputs_of(name)} | {"figures/README.md"}
 
 
 def target_outputs():
-    return [o for name in CONFIG["targets"] for o in outputs_of(name)]
+    """What `snakemake` (rule all) must build: every target's outputs and the figure index."""
+    return [o for name in CONFIG["targets"] for o in outputs_of(name)] + ["figures/README.md"]
 
 
 def run(cmd, cwd, timeout=300, env=None):
@@ -436,7 +437,9 @@ def test_full_rebuild_and_noop_meet_the_wall_time_budget(e2e):
 def test_provenance_names_commit_rule_parameters_and_hashes(e2e):
     head = run(["git", "rev-parse", "HEAD"], cwd=e2e.root).stdout.strip()
     ns = _common_helpers(REPO)
+    index = (e2e.root / "figures/README.md").read_text()
     for name in CONFIG["targets"]:
+        assert f"({name}.provenance.json) (commit `{head[:10]}`)" in index, name
         prov = json.loads((e2e.root / f"figures/{name}.provenance.json").read_text())
         assert prov["git"] == {"commit": head, "dirty": False, "tree_dirty": False}, name
         assert prov["rule"] == name and prov["notebook"] == CONFIG["figures"][name]["notebook"]
