@@ -7,7 +7,6 @@ monocomponent closed form of Eq. (n2), the published xoshiro256** recurrence.
 from __future__ import annotations
 
 import math
-import os
 
 import numpy as np
 import pytest
