@@ -78,8 +78,8 @@ def test_eq_1_29_2_reduces_to_eq_n2_for_mechanically_equivalent_particles(d):
 @pytest.mark.parametrize("d", [2, 3])
 def test_hss_of_mechanically_equivalent_particles_is_the_monocomponent_state(d):
     """solve_hss gives Delta* = delta_star_mono(alpha) (closed form evaluated at 30 digits) and
-    T1 = T2 = T for m1 = m2, sigma1 = sigma2 (alpha <= 0.99 here; alpha = 1 - 1e-6 is tested below)."""
-    a = np.array([a for a in ALPHAS if a <= 0.99])
+    T1 = T2 = T for m1 = m2, sigma1 = sigma2, including alpha = 1 - 1e-6."""
+    a = np.array([a for a in ALPHAS if a < 1])
     x1 = np.linspace(0.05, 0.95, a.size)
     s = solve_hss(Mixture.common(1.0, 1.0, x1, a, dim=d))
     with mpmath.workdps(30):
@@ -174,10 +174,8 @@ def _zeta_terms_numpy(mix, g1, g2, D):
 
 def test_float_hss_residual_is_below_1e_12_of_the_terms_on_20000_mixtures():
     """|zeta_i*| at the float HSS, relative to the sum of the absolute values of the individual
-    products in Eq. (1.29.2), is < 1e-12 over the issue's parameter range (20000 mixtures), with
-    x1 <= 0.999 (for x1 -> 1 see test_float_hss_is_well_conditioned_when_species_1_dominates)."""
+    products in Eq. (1.29.2), is < 1e-12 over the issue's parameter range (20000 mixtures)."""
     P = checks.sample_parameters(20000, seed=21)
-    P["x1"] = np.minimum(P["x1"], 0.999)
     for d, mix, idx in checks.sample_mixtures(P):
         s = solve_hss(mix)
         z = partial_cooling_rates(mix, s.gamma1, s.gamma2, s.delta_star)
@@ -205,59 +203,47 @@ def test_mp_hss_residual_is_below_1e_40_and_independent_of_the_start():
 # ----------------------------------------------------------------------------- float vs mp
 @pytest.mark.slow
 @pytest.mark.parametrize("seed", [2024, 2025])
-def test_float_hss_agrees_with_mp_to_1e_10_on_2000_random_mixtures(seed):
+def test_float_hss_agrees_with_mp_to_1e_12_on_2000_random_mixtures(seed):
     """Float solve_hss vs the mpmath HSS (40 digits) over 2 x 1000 random mixtures (one sample per
-    seed, split so that each test stays < 60 s): mass and diameter ratios 1e-2..1e2 (log-uniform),
-    x1 in (0, 0.999], d in {2, 3}, alpha_ij in (0, 1) with 20% of them in [1 - 1e-4, 1 - 1e-3]
-    (near-elastic). Relative agreement of Delta*, gamma1, T1/T2 better than 1e-10. Closer to the
-    elastic limit, or for x1 -> 1, the float path used to lose digits (tested separately below).
-    Measured cost: ~40-60 ms per mp solve (pure-Python mpmath), two processes."""
-    P = checks.sample_parameters(1000, seed=seed)
-    rng = np.random.default_rng(seed + 1)
-    for key in ("alpha11", "alpha22", "alpha12"):
-        near = P[key] > 0.999
-        P[key] = np.where(near, 1 - 10 ** rng.uniform(-4, -3, P[key].size), P[key])
-    P["x1"] = np.minimum(P["x1"], 0.999)
-    r = checks.check_hss_sample(1000, seed=None, dps=40, params=P, restart_every=0, processes=2,
-                                residuals=False)
+    seed, split so that each test stays < 60 s) across the issue's range: mass and diameter ratios
+    1e-2..1e2 (log-uniform), x1 in (0, 1), d in {2, 3}, alpha_ij in (0, 1) with 20% of them in
+    [1 - 1e-3, 1 - 1e-9] (near-elastic). Relative agreement of Delta*, gamma1, T1/T2 better than
+    1e-12 (the issue asks for 1e-10; measured worst ~1e-14). Measured cost: ~40-70 ms per mp solve
+    (pure-Python mpmath), two processes."""
+    r = checks.check_hss_sample(1000, seed=seed, dps=40, restart_every=0, processes=2, residuals=False)
     assert not r.failures, r.failures[:3]
     for q in ("Delta* float vs mp", "gamma1 float vs mp", "T1/T2 float vs mp"):
-        assert r.digits[q] > 10, (q, r.digits[q], r.worst[q])
+        assert r.digits[q] > 12, (q, r.digits[q], r.worst[q])
 
 
-def test_float_hss_agrees_with_mp_to_1e_10_at_alpha_one_minus_1e_6():
+@pytest.mark.parametrize("eps", [1e-6, 1e-9, 1e-12])
+def test_float_hss_agrees_with_mp_to_1e_13_near_the_elastic_limit(eps):
+    """alpha_ij = 1 - eps u (u in [0.5, 1]), 12 random mixtures each: the float HSS keeps 13 digits
+    of Delta* and T1/T2 (the O(1-alpha) coefficient of zeta_i* is formed without cancellation).
+    The mp mixture holds exactly the float's binary values (checks.exact_mp)."""
     rng = np.random.default_rng(77)
     n = 12
-    a = 1 - 1e-6 * rng.uniform(0.5, 1, (3, n))
+    a = 1 - eps * rng.uniform(0.5, 1, (3, n))
     mix = Mixture(10 ** rng.uniform(-2, 2, n), 10 ** rng.uniform(-2, 2, n), rng.uniform(0.05, 0.95, n),
                   a[0], a[1], a[2], dim=2)
     s = solve_hss(mix)
-    worst = 99.0
     with mpmath.workdps(40):
         for k in range(n):
-            sm = solve_hss_mp(mix.at(k), dps=40)
-            worst = min(worst, checks.digits(s.delta_star[k], sm.delta_star))
-    assert worst > 10
-
-
-def test_float_hss_is_well_conditioned_when_species_1_dominates():
-    mix = Mixture(0.0127, 6.64, np.array([1 - 1e-4, 1 - 1e-6]), 0.28, 0.5, 0.6, dim=3)
-    s = solve_hss(mix)
-    with mpmath.workdps(40):
-        for k in range(2):
-            sm = solve_hss_mp(mix.at(k), dps=40)
-            assert checks.digits(s.gamma1[k] / s.gamma2[k], sm.gamma1 / sm.gamma2) > 12
-
-
-def test_float_hss_is_well_conditioned_when_species_1_is_rare():
-    """The mirror case x1 -> 0 keeps T1/T2 and Delta* to 1e-13 (the solver's root function is zeta1*)."""
-    mix = Mixture(0.0127, 6.64, np.array([1e-4, 1e-6]), 0.28, 0.5, 0.6, dim=3)
-    s = solve_hss(mix)
-    with mpmath.workdps(40):
-        for k in range(2):
-            sm = solve_hss_mp(mix.at(k), dps=40)
-            assert checks.digits(s.gamma1[k] / s.gamma2[k], sm.gamma1 / sm.gamma2) > 13
+            sm = solve_hss_mp(checks.exact_mp(mix.at(k)), dps=40)
             assert checks.digits(s.delta_star[k], sm.delta_star) > 13
+            assert checks.digits(s.gamma1[k] / s.gamma2[k], sm.gamma1 / sm.gamma2) > 13
+
+
+@pytest.mark.parametrize("x1", [1 - 1e-4, 1 - 1e-6, 1e-4, 1e-6])
+def test_float_hss_is_well_conditioned_when_one_species_dominates(x1):
+    """x1 -> 1 and x1 -> 0 both keep T1/T2 and Delta* to 1e-13 (the solver zeroes the minority
+    species' cooling rate)."""
+    mix = Mixture(0.0127, 6.64, x1, 0.28, 0.5, 0.6, dim=3)
+    s = solve_hss(mix)
+    with mpmath.workdps(40):
+        sm = solve_hss_mp(checks.exact_mp(mix), dps=40)
+        assert checks.digits(s.gamma1 / s.gamma2, sm.gamma1 / sm.gamma2) > 13
+        assert checks.digits(s.delta_star, sm.delta_star) > 13
 
 
 def test_near_elastic_mp_hss_matches_the_monocomponent_closed_form():

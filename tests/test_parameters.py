@@ -112,12 +112,14 @@ def _two_mixtures():
 
 
 def test_solve_hss_reports_the_points_where_no_root_is_bracketed(monkeypatch):
-    """With the ln(T1/T2) scan range shrunk to (-0.01, 0.01) the disparate mixture has no root in
-    it: errors="raise" raises HSSNotFound naming index 1; errors="mask" returns NaN there and the
-    unchanged solution elsewhere."""
+    """With the ln(T1/T2) scan shrunk to (-0.01, 0.01) (monkeypatched solver internals) the
+    disparate mixture has no root in it: errors="raise" raises HSSNotFound naming index 1;
+    errors="mask" returns NaN there and the unchanged solution elsewhere."""
     mix = _two_mixtures()
     ref = solve_hss(mix)
     monkeypatch.setattr(steady_state, "LN_T_BRACKET", (-0.01, 0.01))
+    if hasattr(steady_state, "_SCAN"):          # the scan nodes (non-uniform since 449e1e3)
+        monkeypatch.setattr(steady_state, "_SCAN", (-0.01, -0.003, 0.004, 0.01))
     with pytest.raises(HSSNotFound) as exc:
         solve_hss(mix)
     assert list(np.ravel(exc.value.failed)) == [1]
@@ -130,3 +132,17 @@ def test_solve_hss_reports_the_points_where_no_root_is_bracketed(monkeypatch):
 def test_solve_hss_rejects_unknown_precision():
     with pytest.raises(ValueError, match="precision"):
         solve_hss(Mixture(**GOOD), precision="quad")
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "Mixture.to_mp() converts through the decimal repr (mpf(repr(float(v)))), so the mp mixture "
+    "differs from the float one by up to half an ulp per parameter; near the elastic limit that "
+    "changes 1 - alpha by a relative 1e-17/(1 - alpha) (1e-8 at alpha = 1 - 1e-9) and float-vs-mp "
+    "comparisons through to_mp (e.g. solve_hss(precision='mp') on a float mixture) then compare "
+    "different mixtures. Fix: mpmath.mpf(float(v)) (exact binary value), as hp.checks.exact_mp does"))
+def test_to_mp_holds_exactly_the_binary_values_of_the_float_mixture():
+    mix = Mixture(0.1, 0.3, 0.7, 1 - 1e-9, 0.9, 0.1)
+    with mpmath.workdps(40):
+        m = mix.to_mp()
+        for f in GOOD:
+            assert getattr(m, f) == mpmath.mpf(float(getattr(mix, f))), f

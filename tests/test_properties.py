@@ -3,8 +3,9 @@
 Relabelling (physics notes, "Checks that need no outside data"): Delta*, D*, eta*, zeta_U, nu_D*, B
 are invariant; gamma1 <-> gamma2, T1/T2 -> 1/(T1/T2); D_p*, D_T* (and D''*) change sign; L*, lambda*
 are invariant (heat flux and grad p, grad T do not depend on the labels).
-The mp path is used over the whole range (near-elastic alpha included); the float path over the
-range where it keeps its digits (alpha_ij <= 0.999, x1 <= 0.99; see the xfails in test_hss.py).
+The mp path (20 digits) is tested over the whole range (near-elastic alpha_ij down to 1 - 1e-9,
+x1 up to 1 - 1e-6); the float path (10 digits) for x1 <= 0.999, because its a11 loses
+~-log10(x2) digits as x1 -> 1 (strict xfail in test_derivatives.py).
 """
 from __future__ import annotations
 
@@ -27,7 +28,6 @@ HAVE_FIRST_ORDER = (importlib.util.find_spec("deltamix.viscosity") is not None
 
 log_ratio = st.floats(-2, 2).map(lambda e: 10.0 ** e)
 alpha_any = st.one_of(st.floats(1e-3, 1.0), st.floats(-9, -3).map(lambda e: 1 - 10.0 ** e))
-alpha_float = st.floats(1e-3, 0.999)
 
 
 def mixtures(alpha, x1max):
@@ -84,7 +84,7 @@ def _scale(k, a):
 @given(mixtures(alpha_any, 0.999999))
 def test_relabelling_symmetry_holds_to_20_digits_on_the_mp_path(mix):
     with mpmath.workdps(30):
-        m = mix.to_mp()
+        m = checks.exact_mp(mix)
         try:
             a = _coefficients(m)
             b = _coefficients(relabel(m))
@@ -94,7 +94,7 @@ def test_relabelling_symmetry_holds_to_20_digits_on_the_mp_path(mix):
 
 
 @settings(derandomize=True, max_examples=150, deadline=None)
-@given(mixtures(alpha_float, 0.99))
+@given(mixtures(alpha_any, 0.999))
 def test_relabelling_symmetry_holds_to_1e_10_on_the_float_path(mix):
     try:
         a = _coefficients(mix)
@@ -105,13 +105,13 @@ def test_relabelling_symmetry_holds_to_1e_10_on_the_float_path(mix):
 
 
 @settings(derandomize=True, max_examples=150, deadline=None)
-@given(mixtures(alpha_any, 0.999))
+@given(mixtures(alpha_any, 0.999999))
 def test_float_hss_residual_is_below_1e_12_of_the_terms(mix):
     """|zeta_i*| at the float HSS relative to the sum of |terms| of the printed Eq. (1.29.2)."""
     s = solve_hss(mix)
     z = partial_cooling_rates(mix, s.gamma1, s.gamma2, s.delta_star)
     with mpmath.workdps(30):
-        _, scale = checks.zeta_printed(checks._mp_params(mix.to_mp()), mpmath.mpf(s.gamma1),
+        _, scale = checks.zeta_printed(checks._mp_params(checks.exact_mp(mix)), mpmath.mpf(s.gamma1),
                                        mpmath.mpf(s.gamma2), mpmath.mpf(s.delta_star), terms=True)
     for i in (0, 1):
         assert abs(z[i]) < 1e-12 * float(scale[i])

@@ -20,11 +20,18 @@ What is independent of what
 * a11 (d gamma1/d Delta*) and a16 (d gamma1/d x1) are compared with two constructions
   that use neither the quadratic (a11) nor the formula (a16): the eigenvectors of the
   ``mpmath.diff`` Jacobian of the unsteady equations, and the flow of the unsteady
-  equations themselves (``trajectory_slope``, ``normal_solution_dx1``).
+  equations themselves (``trajectory_slope``, ``normal_solution_dx1``; ``approach_slopes`` is
+  the literal one-trajectory version, slower to converge).
+* ``check_cooling_quadrature`` compares Eq. (1.29.2) with the weak-form quadrature of
+  ``hp.collision_quadrature`` (direct collision rule, no closed form).
+
+Measured (2 cores, loaded machine): float HSS ~10 us per mixture (vectorised); mp HSS at
+dps = 40 ~40-60 ms per mixture (pure-Python mpmath; about half of it is findroot iterating to
+its unreachable default tol = 10^(-2 dps)); ``trajectory_slope`` ~1.5-2 s; a16 by the unsteady
+flow ~4 s; a16 via Jacobian slopes ~0.2 s.
 """
 from __future__ import annotations
 
-import math
 import time
 from dataclasses import dataclass, field
 
@@ -34,7 +41,7 @@ import numpy as np
 from ..parameters import Mixture
 
 __all__ = [
-    "CheckResult", "digits", "sample_parameters", "sample_mixtures", "PrintedZeta", "zeta_printed",
+    "CheckResult", "digits", "sample_parameters", "sample_mixtures", "exact_mp", "PrintedZeta", "zeta_printed",
     "unsteady_rhs", "jacobian_slopes", "trajectory_slope", "approach_slopes", "approach_slope_estimate", "normal_solution_dx1",
     "check_hss_sample", "check_derivatives_sample", "check_cooling_quadrature", "run_all",
 ]
@@ -106,8 +113,8 @@ def digits(a, b, scale=None, cap=60.0):
     Works on floats and mpf; exact agreement gives ``cap``. Use ``scale`` for quantities that
     can vanish (the difference is then measured against a natural size of the quantity).
     """
-    a = mpmath.mpf(a) if not isinstance(a, mpmath.mpf) else a
-    b = mpmath.mpf(b) if not isinstance(b, mpmath.mpf) else b
+    conv = lambda v: v if isinstance(v, mpmath.mpf) else mpmath.mpf(float(np.asarray(v).reshape(())))
+    a, b = conv(a), conv(b)
     s = max(abs(a), abs(b)) if scale is None else mpmath.mpf(scale)
     d = abs(a - b)
     if d == 0:
@@ -154,12 +161,22 @@ def _case(mix):
 
 
 # --------------------------------------------------------------------------------- Eq. (1.29.2) as printed
+def exact_mp(mix):
+    """The scalar float mixture as an mpmath Mixture holding *exactly* the same binary values
+    (mpf(float), not mpf(repr(float))): a decimal round trip changes 1 - alpha by up to half an
+    ulp of alpha, i.e. by a relative 1e-17/(1 - alpha), which near the elastic limit would make
+    the float and mp solvers solve different mixtures."""
+    if mix.is_mp:
+        return mix
+    return Mixture(*(mpmath.mpf(float(np.asarray(getattr(mix, f)).reshape(-1)[0])) for f in _FIELDS), dim=mix.dim)
+
+
 def _mp_params(mix):
     """Raw mpf parameters (mu, r, x1, a11, a22, a12, d) of a scalar mixture at current precision."""
     vals = []
     for f in _FIELDS:
         v = getattr(mix, f)
-        vals.append(v if isinstance(v, mpmath.mpf) else mpmath.mpf(repr(float(np.asarray(v).reshape(-1)[0]))))
+        vals.append(v if isinstance(v, mpmath.mpf) else mpmath.mpf(float(np.asarray(v).reshape(-1)[0])))
     return tuple(vals) + (mix.dim,)
 
 
@@ -263,7 +280,7 @@ def _hss_point(args):
         start = (float(f"{g1_f:.6g}"), float(f"{D_f:.6g}"))
         t0 = time.perf_counter()
         try:
-            s = solve_hss_mp(m1, dps=dps, start=start)
+            s = solve_hss_mp(exact_mp(m1), dps=dps, start=start)
         except HSSNotFound as exc:
             out["failure"] = f"mp: {exc}"
             return out
@@ -290,14 +307,14 @@ def _hss_point(args):
             g2 = (1 - p[2] * g1) / (1 - p[2])
         D = s.delta_star * mpmath.mpf("0.8")
         ours, sc = zeta(g1, g2, D, terms=True)
-        theirs = partial_cooling_rates(m1.to_mp(), g1, g2, D)
+        theirs = partial_cooling_rates(exact_mp(m1), g1, g2, D)
         rec(("cooling.py vs printed (1.29.2), off-steady", min(digits(ours[i], theirs[i], scale=sc[i]) for i in range(2))))
     if restart:
         with mpmath.workdps(dps):
             try:
                 t = 1.01 * g1_f / g2_f                       # T1/T2 shifted by 1%
                 x1f = float(case["x1"])
-                s2 = solve_hss_mp(m1, dps=dps, start=(t / (x1f * t + 1 - x1f), D_f * 0.99))
+                s2 = solve_hss_mp(exact_mp(m1), dps=dps, start=(t / (x1f * t + 1 - x1f), D_f * 0.99))
                 g1b, Db = s2.gamma1, s2.delta_star
                 if isinstance(g1b, mpmath.mpc) or isinstance(Db, mpmath.mpc):
                     # Newton passed through gamma2 < 0 (complex square roots) and came back
@@ -569,7 +586,7 @@ def normal_solution_dx1(mix, dps=30, eta=None, slope="trajectory", target_digits
 
     with mpmath.workdps(dps + 10):
         eta = mpmath.mpf(eta) if eta is not None else mpmath.mpf(10) ** -8
-        mp0 = mix if mix.is_mp else mix.to_mp()
+        mp0 = exact_mp(mix)
         x10 = mp0.x1
         s0 = solve_hss_mp(mp0, dps=dps + 10)
         vals = []
@@ -642,11 +659,11 @@ def check_derivatives_sample(n, seed, dps=30, params=None, trajectory=True, a16=
             count += 1
             with mpmath.workdps(dps):
                 try:
-                    s = solve_hss(m1, precision="mp", dps=dps + 10)
+                    s = solve_hss(exact_mp(m1), precision="mp", dps=dps + 10)
                 except HSSNotFound as exc:
                     res.failures.append((case, f"mp HSS: {exc}"))
                     continue
-                mm = m1.to_mp()
+                mm = exact_mp(m1)
                 # 1. partials
                 for label, (g1, D) in () if not partials else (("HSS", (s.gamma1, s.delta_star)),
                                        ("off-steady", (s.gamma1 * mpmath.mpf("1.25"), s.delta_star * mpmath.mpf("0.8")))):
@@ -681,7 +698,7 @@ def check_derivatives_sample(n, seed, dps=30, params=None, trajectory=True, a16=
                 sc = abs(g_s) + abs(g_f) + abs(s.gamma1 / s.delta_star) * mpmath.mpf(10) ** -12
                 res.record("a11 slow root vs Jacobian slow slope", digits(ns_s.dgamma1_ddelta, g_s, scale=sc), case)
                 dp = digits(ns_p.dgamma1_ddelta, g_s, scale=sc)
-                if dp < 5:
+                if digits(ns_p.dgamma1_ddelta, g_f, scale=sc) > dp:
                     res.extra["printed root is the fast one"].append(case)
                 else:
                     res.record("a11 printed root vs Jacobian slow slope", dp, case)
@@ -710,7 +727,7 @@ def check_derivatives_sample(n, seed, dps=30, params=None, trajectory=True, a16=
                 # 4. float path
                 if np.isfinite(fl.delta_star[k]):
                     try:
-                        nf = normal_solution(m1, mix_at_hss(fl, k), root="slow")
+                        nf = normal_solution(m1, _hss_at(fl, k), root="slow")
                         for q, ref, scale in (("a11", ns_s.dgamma1_ddelta, sc),
                                               ("a16", ns_s.dgamma1_dx1, abs(ns_s.dgamma1_dx1) + abs(s.gamma1)),
                                               ("A (2.9)", ns_s.A, None), ("B (2.10)", ns_s.B, None)):
@@ -725,7 +742,7 @@ def check_derivatives_sample(n, seed, dps=30, params=None, trajectory=True, a16=
     return res
 
 
-def mix_at_hss(fl, k):
+def _hss_at(fl, k):
     from ..steady_state import SteadyState
     return SteadyState(delta_star=float(fl.delta_star[k]), gamma1=float(fl.gamma1[k]), gamma2=float(fl.gamma2[k]))
 
@@ -768,11 +785,11 @@ def check_cooling_quadrature(n=6, seed=0, dps=30, params=None, n_hermite=3):
             case = _case(m1)
             with mpmath.workdps(dps):
                 try:
-                    s = solve_hss(m1, precision="mp", dps=dps + 10)
+                    s = solve_hss(exact_mp(m1), precision="mp", dps=dps + 10)
                 except HSSNotFound as exc:
                     res.failures.append((case, f"mp HSS: {exc}"))
                     continue
-                mm = m1.to_mp()
+                mm = exact_mp(m1)
                 zeta = PrintedZeta(_mp_params(mm))
                 g1 = s.gamma1 * mpmath.mpf("1.25")
                 if (1 - mm.x1 * g1) <= 0:
