@@ -121,6 +121,21 @@ def test_notebooks_follow_the_convention():
         assert not any(c.outputs for c in code), f"{name}: commit notebooks without outputs"
 
 
+def test_notebook_defaults_equal_the_config_parameters():
+    """Run interactively with its defaults, a notebook draws the same figure as the workflow."""
+    for name, e in CONFIG["figures"].items():
+        path = REPO / e["notebook"]
+        if not path.exists():
+            continue
+        cell = nbformat.read(path, as_version=4).cells
+        source = next(c.source for c in cell if c.cell_type == "code")
+        defaults = {}
+        exec(source, {}, defaults)
+        defaults.pop("outdir")
+        params = e.get("params") or e["param_sets"]["ci"]
+        assert defaults == params, f"{name}: notebook defaults differ from the config"
+
+
 # ----------------------------------------------------------------- library dependencies
 def _common_helpers(cwd):
     """workflow/rules/common.smk's helpers (plain Python), evaluated with `cwd` as root."""
