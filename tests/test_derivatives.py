@@ -68,7 +68,7 @@ def test_a11_printed_and_slow_roots_are_the_slow_eigenvector_of_the_unsteady_equ
 
 def test_a16_is_the_x1_slope_of_the_normal_solution_at_fixed_delta_star():
     """Eq. (a16) equals d/dx1 of the normal solution gamma1(x1, Delta*) at fixed Delta* = Delta*_s,
-    rebuilt from the steady points and slow eigen-slopes at x1 +- 1e-8 (> 13 digits; the central
+    rebuilt from the steady points and slow eigen-slopes at x1 +- 1e-8 min(x1, x2) (> 13 digits; the central
     difference has an O(1e-16) error). It is not the derivative along the HSS."""
     for c in CASES:
         mix = Mixture(**c)
@@ -92,7 +92,7 @@ def test_a11_and_a16_match_the_slope_of_unsteady_homogeneous_trajectories():
     """Integrating the unsteady homogeneous equations from generic states near the steady point
     (two trajectories, Gragg-Bulirsch-Stoer at ~40 digits) gives the curve gamma1(Delta*) that
     generic states approach; its slope at the steady point equals a11 (> 15 digits), and the
-    same construction at x1 +- 1e-8 gives a16 (> 13 digits). Cases: generic, near-elastic
+    same construction at x1 +- 1e-8 min(x1, x2) gives a16 (> 13 digits). Cases: generic, near-elastic
     (alpha = 1 - 1e-6, stiff: lam_f/lam_s ~ 1e6), nearly degenerate rates in d = 3."""
     r = checks.check_derivatives_sample(len(CASES), seed=None, dps=30, params=_params(CASES),
                                         trajectory=True, a16="trajectory", a16_every=2, partials=False)

@@ -578,16 +578,17 @@ def normal_solution_dx1(mix, dps=30, eta=None, slope="trajectory", target_digits
     (``trajectory_slope``, or ``jacobian_slopes`` with slope="jacobian") and evaluate
     h(x1', Delta*_s(x1_0)) = gamma1_s(x1') + h_D(x1') (Delta*_s(x1_0) - Delta*_s(x1')) + O(eta^2);
     the O(eta^2) remainder is even in eta to leading order, so the central difference
-    [h(x1_0 + eta) - h(x1_0 - eta)]/(2 eta) has error O(eta^2) (eta = 1e-8 by default).
+    [h(x1_0 + eta) - h(x1_0 - eta)]/(2 eta) has error O((eta/min(x1, x2))^2) (default
+    eta = 1e-8 min(x1, x2), since x1 itself is the scale on which h varies near x1 -> 0 or 1).
     Equivalent to dgamma1_s/dx1 - (a11) dDelta*_s/dx1. Returns the estimate, or None if a
     neighbouring steady point is a focus.
     """
     from .hss_mp import solve_hss_mp
 
     with mpmath.workdps(dps + 10):
-        eta = mpmath.mpf(eta) if eta is not None else mpmath.mpf(10) ** -8
         mp0 = exact_mp(mix)
         x10 = mp0.x1
+        eta = mpmath.mpf(eta) if eta is not None else mpmath.mpf(10) ** -8 * min(x10, 1 - x10)
         s0 = solve_hss_mp(mp0, dps=dps + 10)
         vals = []
         for sgn in (1, -1):
