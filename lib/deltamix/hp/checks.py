@@ -26,8 +26,9 @@ What is independent of what
   ``hp.collision_quadrature`` (direct collision rule, no closed form).
 
 Measured (2 cores, loaded machine): float HSS ~10 us per mixture (vectorised); mp HSS at
-dps = 40 ~40-60 ms per mixture (pure-Python mpmath; about half of it is findroot iterating to
-its unreachable default tol = 10^(-2 dps)); ``trajectory_slope`` ~1.5-2 s; a16 by the unsteady
+dps = 40 ~40-70 ms per mixture (pure-Python mpmath backend; about half of it is findroot
+iterating towards hss_mp's tol = 10^(-2 dps), which lies below the working precision
+10^-(dps+10), so every solve runs to maxsteps: 28 instead of 15 evaluations); ``trajectory_slope`` ~1.5-2 s; a16 by the unsteady
 flow ~4 s; a16 via Jacobian slopes ~0.2 s.
 """
 from __future__ import annotations
