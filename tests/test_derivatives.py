@@ -155,15 +155,9 @@ def test_focus_steady_points_have_complex_relaxation_rates_and_no_normal_solutio
         normal_solution(mix, solve_hss(mix))
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "float a11 loses ~-log10(x2) digits as x1 -> 1 (8.9 digits at x2 = 1e-6; x1 -> 0 is fine): in "
-    "Eq. (a11.1) Z = gamma1 (d zeta1*/d Delta*) - 2 M gamma1 and the gamma1 part of Y, "
-    "-2 N gamma1 + gamma1 d zeta1*/d gamma1, are O(x2) differences of O(1) terms. Fix (exact "
-    "identities from 1 - x1 gamma1 = x2 gamma2): Z = x2 gamma1 gamma2 (d zeta1*/d Delta* - "
-    "d zeta2*/d Delta*), Y = M Delta* + x2 gamma1 gamma2 (d zeta1*/d gamma1 - d zeta2*/d gamma1); "
-    "with them the float a11 keeps 14.5 digits at x2 = 1e-6"))
 @pytest.mark.parametrize("x1", [1 - 1e-4, 1 - 1e-6])
 def test_float_a11_keeps_12_digits_when_species_1_dominates(x1):
+    """Y and Z of (a11.1) are formed without O(x2) cancellations (x1 gamma1 + x2 gamma2 = 1)."""
     mix = Mixture(4.0, 2.0, x1, 0.6, 0.8, 0.7, dim=2)
     ns = normal_solution(mix, solve_hss(mix))
     with mpmath.workdps(40):

@@ -69,6 +69,8 @@ def cooling_rate_partials(mix, gamma1, gamma2, delta_star) -> CoolingPartials:
 def dgamma1_ddelta_roots(mix, gamma1, gamma2, delta_star, partials=None, errors="raise"):
     """Both roots of the quadratic X g^2 + Y g + Z = 0 for g = d gamma1/d Delta*, Eq. (a11).
 
+    Valid at the HSS (x1 gamma1 + x2 gamma2 = 1 is used to write Y and Z without cancellation).
+
     X = N Delta*, Y = M Delta* - 2 N gamma1 + gamma1 (d zeta1*/d gamma1),
     Z = gamma1 (d zeta1*/d Delta*)_gamma1 - 2 M gamma1, Eqs. (a11.1), (A), (B).
     Returns (printed, other, M, N): ``printed`` is the paper's root (sqrt(Y^2-4XZ) - Y)/(2X),
@@ -80,8 +82,12 @@ def dgamma1_ddelta_roots(mix, gamma1, gamma2, delta_star, partials=None, errors=
     M = 0.5 * (x1 * gamma1 * p.d_delta[0] + x2 * gamma2 * p.d_delta[1])      # Eq. (A)
     N = 0.5 * (x1 * gamma1 * p.d_gamma1[0] + x2 * gamma2 * p.d_gamma1[1])    # Eq. (B)
     X = N * delta_star
-    Y = M * delta_star - 2 * N * gamma1 + gamma1 * p.d_gamma1[0]
-    Z = gamma1 * p.d_delta[0] - 2 * M * gamma1
+    # Y = M Delta* - 2 N gamma1 + gamma1 dzeta1/dgamma1 and Z = gamma1 dzeta1/dDelta* - 2 M gamma1
+    # (a11.1), rewritten with 1 - x1 gamma1 = x2 gamma2 (HSS) so that no O(x2) difference of O(1)
+    # terms is formed when species 1 dominates:
+    w = x2 * gamma1 * gamma2
+    Y = M * delta_star + w * (p.d_gamma1[0] - p.d_gamma1[1])
+    Z = w * (p.d_delta[0] - p.d_delta[1])
     disc = Y * Y - 4 * X * Z
     if B.is_mp(disc):
         if disc < 0:
