@@ -134,12 +134,6 @@ def test_solve_hss_rejects_unknown_precision():
         solve_hss(Mixture(**GOOD), precision="quad")
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "Mixture.to_mp() converts through the decimal repr (mpf(repr(float(v)))), so the mp mixture "
-    "differs from the float one by up to half an ulp per parameter; near the elastic limit that "
-    "changes 1 - alpha by a relative 1e-17/(1 - alpha) (1e-8 at alpha = 1 - 1e-9) and float-vs-mp "
-    "comparisons through to_mp (e.g. solve_hss(precision='mp') on a float mixture) then compare "
-    "different mixtures. Fix: mpmath.mpf(float(v)) (exact binary value), as hp.checks.exact_mp does"))
 def test_to_mp_holds_exactly_the_binary_values_of_the_float_mixture():
     mix = Mixture(0.1, 0.3, 0.7, 1 - 1e-9, 0.9, 0.1)
     with mpmath.workdps(40):

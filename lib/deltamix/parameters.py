@@ -105,10 +105,12 @@ class Mixture:
         return cls(mass_ratio, diameter_ratio, x1, alpha, alpha, alpha, dim)
 
     def to_mp(self):
-        """The same (scalar) mixture with mpmath parameters at the current mpmath precision."""
+        """The same (scalar) mixture with mpmath parameters: the exact binary values of the floats,
+        so that float-vs-mp comparisons compare the same mixture (near alpha -> 1 a decimal
+        round trip would change 1 - alpha by ~1e-17/(1 - alpha) relative)."""
         if self.shape not in ((), (1,)):
             raise ParameterError("to_mp() needs a single mixture (scalar parameters)")
-        conv = lambda v: v if B.is_mp(v) else mpmath.mpf(repr(float(np.asarray(v).reshape(-1)[0])))
+        conv = lambda v: v if B.is_mp(v) else mpmath.mpf(float(np.asarray(v).reshape(-1)[0]))  # exact binary value
         return Mixture(*(conv(getattr(self, f)) for f in _FIELDS), dim=self.dim)
 
     def at(self, index):

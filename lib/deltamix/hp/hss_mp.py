@@ -35,10 +35,17 @@ def solve_hss_mp(mix: Mixture, dps=40, start=None):
 
         try:
             g1, D = mpmath.findroot(eqs, (mpmath.mpf(start[0]), mpmath.mpf(start[1])),
-                                    tol=mpmath.mpf(10) ** (-2 * dps))
+                                    tol=mpmath.mpf(10) ** (-(dps + 5)))
         except (ValueError, ZeroDivisionError) as exc:
             raise HSSNotFound(f"mpmath.findroot did not converge for {mix.as_dict()}: {exc}") from None
+        if isinstance(g1, mpmath.mpc) or isinstance(D, mpmath.mpc):
+            if abs(mpmath.im(g1)) > mpmath.mpf(10) ** (-dps) or abs(mpmath.im(D)) > mpmath.mpf(10) ** (-dps):
+                raise HSSNotFound(f"mpmath.findroot left the real axis for {mix.as_dict()}")
+            g1, D = mpmath.re(g1), mpmath.re(D)
         g2 = (1 - x1 * g1) / x2
+        if not (g1 > 0 and g2 > 0 and D >= 0):
+            raise HSSNotFound(f"mpmath HSS root is unphysical (gamma1={mpmath.nstr(g1, 5)}, "
+                              f"gamma2={mpmath.nstr(g2, 5)}, Delta*={mpmath.nstr(D, 5)}) for {mix.as_dict()}")
         res = max(abs(r) for r in eqs(g1, D))
         if res > mpmath.mpf(10) ** (-dps):
             raise HSSNotFound(f"mpmath HSS residual {mpmath.nstr(res, 3)} above 1e-{dps}")
