@@ -21,7 +21,8 @@ targets:
   - table_hss
   - table_smallk
   - precision_report
-  # to add once their notebooks exist (lib/deltamix/dsmc.py): fig_dsmc_hss, table_dsmc
+  - fig_dsmc_hss
+  - table_dsmc
 
 # Which parameter set the DSMC entries use: `ci` (seconds) or `reference` (hours, SLURM).
 # Override with `snakemake --config dsmc_set=reference`.
@@ -151,67 +152,91 @@ figures:
         fig1b: {fixed: {x1: 0.5, diameter_ratio: 0.2, mass_ratio: 0.5}, alpha: alpha}
         fig1c: {fixed: {x1: 0.2, diameter_ratio: 1.0, mass_ratio: 1.0, alpha22: 0.9}, alpha: alpha11, alpha12_rule: mean}
 
-  # DSMC family (notebooks to be written against deltamix.dsmc.simulate_hss, whose keyword
-  # names the parameters use). `params` is `param_sets[dsmc_set]`; `resources_by_set` likewise.
+  # DSMC family (notebooks call deltamix.dsmc.simulate_hss_cached; the run keywords are those of
+  # simulate_hss). `params` is `param_sets[dsmc_set]`; `resources_by_set` likewise. Each
+  # (mixture, alpha) point runs with seed + 1000 * (index of the mixture) + round(1000 alpha),
+  # and is cached in results/dsmc/ (keyed by its parameters). `extra_inputs`: files the rule
+  # also depends on (glob patterns): the committed reference run that the CI-sized run is
+  # checked against (figures/data/dsmc_reference/, made by its make_reference.py from the
+  # `reference` set of fig_dsmc_hss).
   fig_dsmc_hss:
     notebook: notebooks/fig_dsmc_hss.ipynb
     caption: DSMC of the HSS (T1/T2 and Delta*) versus the Maxwellian theory
     outputs: [fig_dsmc_hss.pdf, fig_dsmc_hss.png, data/fig_dsmc_hss.csv]
+    extra_inputs: [figures/data/dsmc_reference/*.json]
     param_sets:
       ci:
         dim: 2
-        x1: 0.5
-        diameter_ratio: 2.0
-        mass_ratio: 4.0
-        alphas: [0.5, 0.9]
-        n_particles: 2000
+        mixtures:
+          a: {fixed: {x1: 0.5, diameter_ratio: 2.0, mass_ratio: 4.0}, alpha: alpha}
+          b: {fixed: {x1: 0.5, diameter_ratio: 0.2, mass_ratio: 0.5}, alpha: alpha}
+          c: {fixed: {x1: 0.2, diameter_ratio: 1.0, mass_ratio: 1.0, alpha22: 0.9}, alpha: alpha11, alpha12_rule: mean}
+        alphas: [0.5, 0.7, 0.9]
+        n_particles: 1000
         n_collisions_per_particle: 200
-        n_replicas: 2
+        n_replicas: 16
         n_workers: 1      # = threads of the rule
         seed: 20260
+        theory_alpha_min: 0.25
+        theory_n_alpha: 76
+        transient: {mixture: a, alpha: 0.9}
+        cache_dir: ../results/dsmc
+        reference_dir: ../figures/data/dsmc_reference
       reference:
         dim: 2
-        x1: 0.5
-        diameter_ratio: 2.0
-        mass_ratio: 4.0
+        mixtures:
+          a: {fixed: {x1: 0.5, diameter_ratio: 2.0, mass_ratio: 4.0}, alpha: alpha}
+          b: {fixed: {x1: 0.5, diameter_ratio: 0.2, mass_ratio: 0.5}, alpha: alpha}
+          c: {fixed: {x1: 0.2, diameter_ratio: 1.0, mass_ratio: 1.0, alpha22: 0.9}, alpha: alpha11, alpha12_rule: mean}
         alphas: [0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9]
-        n_particles: 100000
-        n_collisions_per_particle: 5000
-        n_replicas: 16
-        n_workers: 16     # = threads of the rule
-        seed: 20260
+        n_particles: 10000
+        n_collisions_per_particle: 2000
+        n_replicas: 8
+        n_workers: 2      # = threads of the rule
+        seed: 20270
+        theory_alpha_min: 0.25
+        theory_n_alpha: 76
+        transient: {mixture: a, alpha: 0.9}
+        cache_dir: ../results/dsmc
+        reference_dir: ../figures/data/dsmc_reference
     resources_by_set:
       ci: {threads: 1, mem_mb: 2000, runtime: 10}
-      reference: {threads: 16, mem_mb: 16000, runtime: 720}
+      reference: {threads: 2, mem_mb: 4000, runtime: 60}
 
   table_dsmc:
     notebook: notebooks/table_dsmc.ipynb
-    caption: DSMC temperature ratio and cooling-rate balance, table
-    outputs: [table_dsmc.md, data/table_dsmc.csv]
+    caption: DSMC temperature ratio and Delta* of the HSS versus the Maxwellian theory, table
+    outputs: [table_dsmc.md, table_dsmc.tex, data/table_dsmc.csv]
+    extra_inputs: [figures/data/dsmc_reference/*.json]
     param_sets:
       ci:
         dim: 2
         alpha: 0.5
         mixtures:
-          fig1a: {fixed: {x1: 0.5, diameter_ratio: 2.0, mass_ratio: 4.0}, alpha: alpha}
-          fig1b: {fixed: {x1: 0.5, diameter_ratio: 0.2, mass_ratio: 0.5}, alpha: alpha}
-        n_particles: 2000
+          a: {fixed: {x1: 0.5, diameter_ratio: 2.0, mass_ratio: 4.0}, alpha: alpha}
+          b: {fixed: {x1: 0.5, diameter_ratio: 0.2, mass_ratio: 0.5}, alpha: alpha}
+          c: {fixed: {x1: 0.2, diameter_ratio: 1.0, mass_ratio: 1.0, alpha22: 0.9}, alpha: alpha11, alpha12_rule: mean}
+        n_particles: 1000
         n_collisions_per_particle: 200
-        n_replicas: 2
+        n_replicas: 16
         n_workers: 1      # = threads of the rule
         seed: 20261
+        cache_dir: ../results/dsmc
+        reference_dir: ../figures/data/dsmc_reference
       reference:
         dim: 2
         alpha: 0.5
         mixtures:
-          fig1a: {fixed: {x1: 0.5, diameter_ratio: 2.0, mass_ratio: 4.0}, alpha: alpha}
-          fig1b: {fixed: {x1: 0.5, diameter_ratio: 0.2, mass_ratio: 0.5}, alpha: alpha}
-          fig1c: {fixed: {x1: 0.2, diameter_ratio: 1.0, mass_ratio: 1.0, alpha22: 0.9}, alpha: alpha11, alpha12_rule: mean}
-        n_particles: 100000
-        n_collisions_per_particle: 5000
-        n_replicas: 16
-        n_workers: 16     # = threads of the rule
+          a: {fixed: {x1: 0.5, diameter_ratio: 2.0, mass_ratio: 4.0}, alpha: alpha}
+          b: {fixed: {x1: 0.5, diameter_ratio: 0.2, mass_ratio: 0.5}, alpha: alpha}
+          c: {fixed: {x1: 0.2, diameter_ratio: 1.0, mass_ratio: 1.0, alpha22: 0.9}, alpha: alpha11, alpha12_rule: mean}
+        n_particles: 10000
+        n_collisions_per_particle: 2000
+        n_replicas: 8
+        n_workers: 2      # = threads of the rule
         seed: 20261
+        cache_dir: ../results/dsmc
+        reference_dir: ../figures/data/dsmc_reference
     resources_by_set:
       ci: {threads: 1, mem_mb: 2000, runtime: 10}
-      reference: {threads: 16, mem_mb: 16000, runtime: 720}
+      reference: {threads: 2, mem_mb: 4000, runtime: 30}

@@ -124,6 +124,19 @@ def entry_resources(name):
     return res
 
 
+def entry_extra_inputs(name):
+    """Files an entry depends on besides its notebook and the library: `extra_inputs`, a list
+    of glob patterns relative to the repository (e.g. a committed reference run). A pattern
+    that matches no file is an error (the dependency would silently vanish)."""
+    files = []
+    for pattern in entry(name).get("extra_inputs", []):
+        found = sorted(str(p) for p in Path().glob(pattern) if p.is_file())
+        if not found:
+            raise ValueError(f"{name}: extra_inputs pattern {pattern!r} matches no file")
+        files += found
+    return files
+
+
 def entry_outputs(name):
     """Declared outputs of an entry, its provenance record last."""
     return [str(FIGURES / o) for o in entry(name)["outputs"]] + [provenance(name)]

@@ -8,6 +8,7 @@ for _name in config["figures"]:
         input:
             notebook=entry(_name)["notebook"],
             library=library_inputs(entry(_name)["notebook"]),
+            extra=entry_extra_inputs(_name),
         output:
             *entry_outputs(_name)[:-1],
             provenance=provenance(_name),
