@@ -238,3 +238,35 @@ def shear_viscosity_quadrature(mix, gamma1, gamma2, delta_star, n_hermite=3, **k
     sol = mpmath.lu_solve(mpmath.matrix([[t11, t12], [t21, t22]]),
                           mpmath.matrix([x[1] * 2 * T[1], x[2] * 2 * T[2]]))
     return sol[0] + sol[1]
+
+
+def omega_quadrature(mix, gamma1, gamma2, delta_star, n_hermite=3, **kw):
+    """((omega_11*, omega_12*), (omega_21*, omega_22*)) of Eq. (a10) from the weak form, with the
+    scalar Sonine trial function inserted (docs/zeta_U.md): omega_ik* = -d(gamma_i zeta_i*)/d gamma_k
+    where the gamma_k-derivative of the Maxwellian f_kM is f_kM W_k/gamma_k,
+    W_k = m_k v^2/(2 T_k) - d/2 (the first-order temperature-shift trial function); for the
+    like pair (i, i) both slots carry species i. xi_k* = -sum_i x_i omega_ik* follows.
+    Independent of the closed forms in cooling_first_order."""
+    M, x, T, s, al = _species(mix, gamma1, gamma2)
+    d = mix.dim
+    g = {1: 2 * T[1], 2: 2 * T[2]}
+    W = {k: (lambda v, k=k: M[k] * _dot(v, v) / (2 * T[k]) - mpmath.mpf(d) / 2) for k in (1, 2)}
+    out = [[None, None], [None, None]]
+    for i in (1, 2):
+        Mi = M[i]
+        for k in (1, 2):
+            tot = 0
+            for j in (1, 2):
+                slot1 = (i == k)
+                slot2 = (j == k)
+                if not (slot1 or slot2):
+                    continue
+
+                def F(v1, v2, v1p, v2p, slot1=slot1, slot2=slot2):
+                    phi = (W[i](v1) if slot1 else 0) + (W[j](v2) if slot2 else 0)
+                    return phi * Mi * (_dot(v1p, v1p) - _dot(v1, v1))
+
+                tot += pair_integral(mix, gamma1, gamma2, delta_star, i, j, F, n_hermite, **kw) / g[k]
+            # gamma_i zeta_i* = -(1/(d x_i T)) sum_j I_ij[m_i v^2] with T = 1/2
+            out[i - 1][k - 1] = 2 * tot / (d * x[i])
+    return tuple(tuple(r) for r in out)

@@ -1,0 +1,46 @@
+"""Writing result tables as CSV, Markdown and LaTeX (the paper is LaTeX). No physics here."""
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+__all__ = ["write_table"]
+
+
+def _tex_escape(s: str) -> str:
+    return s if "$" in s else s.replace("_", r"\_").replace("%", r"\%")
+
+
+def write_table(stem, columns, rows, caption, headers=None, formats=None, csv_path=None):
+    """Write ``rows`` (lists of values) under ``columns`` to ``stem``.md and ``stem``.tex, and
+    the full-precision values (repr) to ``csv_path`` (default ``stem``.csv).
+
+    headers: display names (Markdown/LaTeX, may contain $...$); formats: per-column format
+    specs for the display tables (e.g. ".6g"); None -> str().
+    """
+    stem = Path(stem)
+    headers = headers or columns
+    formats = formats or [None] * len(columns)
+    csv_path = Path(csv_path) if csv_path else stem.with_suffix(".csv")
+    with open(csv_path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(columns)
+        for r in rows:
+            w.writerow([repr(float(v)) if isinstance(v, float) or hasattr(v, "dtype") else v for v in r])
+
+    def fmt(v, spec):
+        if v is None or (isinstance(v, float) and v != v):
+            return "--"
+        return format(float(v), spec) if spec and not isinstance(v, str) else str(v)
+
+    cells = [[fmt(v, s) for v, s in zip(r, formats)] for r in rows]
+    md = ["| " + " | ".join(headers) + " |", "|" + "---|" * len(headers)]
+    md += ["| " + " | ".join(c) + " |" for c in cells]
+    stem.with_suffix(".md").write_text(caption + "\n\n" + "\n".join(md) + "\n")
+    tex = [r"\begin{table}", r"\centering", r"\caption{" + _tex_escape(caption) + "}",
+           r"\begin{tabular}{" + "l" * 1 + "r" * (len(headers) - 1) + "}", r"\hline",
+           " & ".join(_tex_escape(h) for h in headers) + r" \\", r"\hline"]
+    tex += [" & ".join(_tex_escape(c) for c in row) + r" \\" for row in cells]
+    tex += [r"\hline", r"\end{tabular}", r"\end{table}"]
+    stem.with_suffix(".tex").write_text("\n".join(tex) + "\n")
+    return "\n".join(md)
