@@ -79,30 +79,16 @@ def test_a11_without_real_root_is_reported_not_silent():
         normal_solution(mix, solve_hss(mix))
 
 
-def _nu_D_quadrature(mix, g1, g2, D):
-    """nu_D* from the momentum exchange of drifting Maxwellians, by weak-form quadrature
-    (independent of Eq. (a4)): with f_i = f_iM (1 + m_i V.u_i/T_i) the collisional momentum
-    gain of species 1 is (m1^2/(d T1)) I1 (u1 - u2), I1 = int v1.(v1' - v1) f_1M f_2M (1-2
-    pairs), and j1 = rho1 rho2 (u1 - u2)/rho, so nu_D = -(m1^2/(d T1)) I1 rho/(rho1 rho2).
-    Reduced units of hp.collision_quadrature (nu = 1)."""
-    import mpmath
-    from deltamix.hp.collision_quadrature import pair_integral
-    dot = lambda a, b: mpmath.fsum(x * y for x, y in zip(a, b))
-    F = lambda v1, v2, v1p, v2p: dot(v1, [a - b for a, b in zip(v1p, v1)])
-    I1 = pair_integral(mix, g1, g2, D, 1, 2, F, n_hermite=3)
-    r1, r2 = mix.x1 * mix.M1, mix.x2 * mix.M2
-    return -(mix.M1**2 / (mix.dim * g1 / 2)) * I1 * (r1 + r2) / (r1 * r2)
-
-
 @pytest.mark.parametrize("dim", [2, 3])
 @pytest.mark.parametrize("p, g1, g2, D", [((4, 2, 0.3, 0.5, 0.5, 0.6), 1.2, 0.9, 0.0),
                                           ((4, 2, 0.3, 0.5, 0.5, 0.6), 1.2, 0.9, 0.4),
                                           ((0.3, 0.5, 0.6, 0.7, 0.2, 0.35), 0.8, 1.3, 0.7)])
 def test_nu_D_of_eq_a4_agrees_with_quadrature_of_the_momentum_exchange_to_18_digits(p, g1, g2, D, dim):
     import mpmath
+    from deltamix.hp.collision_quadrature import nu_D_quadrature
     with mpmath.workdps(22):
         mix = Mixture(*p, dim=dim).to_mp()
         g1, g2, D = mpmath.mpf(g1), mpmath.mpf(g2), mpmath.mpf(D)
-        q = _nu_D_quadrature(mix, g1, g2, D)
+        q = nu_D_quadrature(mix, g1, g2, D)
         closed = diffusion.nu_D(mix, g1, g2, D)
         assert abs(q - closed) <= mpmath.mpf(10) ** -18 * abs(closed)

@@ -270,3 +270,15 @@ def omega_quadrature(mix, gamma1, gamma2, delta_star, n_hermite=3, **kw):
             # gamma_i zeta_i* = -(1/(d x_i T)) sum_j I_ij[m_i v^2] with T = 1/2
             out[i - 1][k - 1] = 2 * tot / (d * x[i])
     return tuple(tuple(r) for r in out)
+
+
+def nu_D_quadrature(mix, gamma1, gamma2, delta_star, n_hermite=3, **kw):
+    """nu_D* of Eq. (a4) from the momentum exchange of drifting Maxwellians, by quadrature:
+    with f_i = f_iM (1 + m_i V.u_i/T_i) the collisional momentum gain of species 1 is
+    (m1^2/(d T1)) I1 (u1 - u2), I1 = int v1.(v1' - v1) f_1M f_2M over 1-2 collisions, and
+    j1 = rho1 rho2 (u1 - u2)/rho, so nu_D = -(m1^2/(d T1)) I1 rho/(rho1 rho2) (nu = 1 here)."""
+    M, x, T, s, al = _species(mix, gamma1, gamma2)
+    F = lambda v1, v2, v1p, v2p: _dot(v1, [a - b for a, b in zip(v1p, v1)])
+    I1 = pair_integral(mix, gamma1, gamma2, delta_star, 1, 2, F, n_hermite, **kw)
+    r1, r2 = x[1] * M[1], x[2] * M[2]
+    return -(M[1] ** 2 / (mix.dim * T[1])) * I1 * (r1 + r2) / (r1 * r2)
