@@ -115,34 +115,41 @@ figures:
 
   table_hss:
     notebook: notebooks/table_hss.ipynb
-    caption: HSS (Delta*, T1/T2) for the mixtures of the figures
-    outputs: [table_hss.md, data/table_hss.csv]
+    caption: HSS and reduced Navier-Stokes coefficients for the mixtures of the figures
+    outputs: [table_hss.md, table_hss.tex, data/table_hss.csv]
     params:
       dim: 2
-      alphas: [0.3, 0.5, 0.7, 0.9]
+      dps: 30
+      alphas: [0.5, 0.7, 0.9]
       mixtures:
         fig1a: {fixed: {x1: 0.5, diameter_ratio: 2.0, mass_ratio: 4.0}, alpha: alpha}
         fig1b: {fixed: {x1: 0.5, diameter_ratio: 0.2, mass_ratio: 0.5}, alpha: alpha}
         fig1c: {fixed: {x1: 0.2, diameter_ratio: 1.0, mass_ratio: 1.0, alpha22: 0.9}, alpha: alpha11, alpha12_rule: mean}
+        fig3_m0.5: {fixed: {x1: 0.5, diameter_ratio: 2.0, mass_ratio: 0.5, alpha22: 0.9}, alpha: alpha11, alpha12_rule: mean}
+        fig3_m2: {fixed: {x1: 0.5, diameter_ratio: 2.0, mass_ratio: 2.0, alpha22: 0.9}, alpha: alpha11, alpha12_rule: mean}
+        fig4_m0.5: {fixed: {x1: 0.5, diameter_ratio: 2.0, mass_ratio: 0.5}, alpha: alpha}
+        fig4_m2: {fixed: {x1: 0.5, diameter_ratio: 2.0, mass_ratio: 2.0}, alpha: alpha}
         mono: {fixed: {x1: 0.5, diameter_ratio: 1.0, mass_ratio: 1.0}, alpha: alpha}
 
   table_smallk:
     notebook: notebooks/table_smallk.ipynb
-    caption: Appendix B small-k expansion versus eigenvalues of M(k)
-    outputs: [table_smallk.md, data/table_smallk.csv]
+    caption: Appendix B small-k coefficients versus fits to the eigenvalues of M(k)
+    outputs: [table_smallk.md, table_smallk.tex, data/table_smallk.csv]
     params:
       dim: 2
       x1: 0.5
       diameter_ratio: 0.2
       mass_ratio: 0.5
       alpha: 0.5
-      variant: derived
-      ks: [0.001, 0.002, 0.005, 0.01, 0.02, 0.05]
+      k_min: 0.004
+      k_max: 0.04
+      n_fit: 12
+      fit_degree: 5
 
   precision_report:
     notebook: notebooks/precision_report.ipynb
-    caption: float64 library versus the 40-digit mpmath path
-    outputs: [precision_report.md, data/precision_report.csv]
+    caption: high-precision checks (HSS roots, derivatives, Sonine closed forms vs quadrature)
+    outputs: [precision_report.md, precision_report.tex, data/precision_report.csv]
     params:
       dim: 2
       dps: 40
@@ -151,6 +158,11 @@ figures:
         fig1a: {fixed: {x1: 0.5, diameter_ratio: 2.0, mass_ratio: 4.0}, alpha: alpha}
         fig1b: {fixed: {x1: 0.5, diameter_ratio: 0.2, mass_ratio: 0.5}, alpha: alpha}
         fig1c: {fixed: {x1: 0.2, diameter_ratio: 1.0, mass_ratio: 1.0, alpha22: 0.9}, alpha: alpha11, alpha12_rule: mean}
+      n_hss: 60
+      n_derivatives: 4
+      n_quadrature: 3
+      quadrature_dps: 25
+      seed: 2024
 
   # DSMC family (notebooks call deltamix.dsmc.simulate_hss_cached; the run keywords are those of
   # simulate_hss). `params` is `param_sets[dsmc_set]`; `resources_by_set` likewise. Each
