@@ -60,3 +60,14 @@ def test_bad_input_exits_nonzero_with_a_one_line_message_naming_the_parameter(ar
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1 and name in lines[0], r.stderr
     assert r.stdout == ""
+
+
+def test_all_elastic_mixture_has_no_finite_temperature_steady_state_and_says_so():
+    r = run("--mass-ratio", "4", "--diameter-ratio", "2", "--x1", "0.5", "--alpha", "1")
+    assert r.returncode == 3 and r.stdout == ""
+    assert "finite temperature" in r.stderr and len(r.stderr.strip().splitlines()) == 1
+
+
+def test_near_elastic_mixture_is_fine():
+    out = json.loads(run("--mass-ratio", "4", "--diameter-ratio", "2", "--x1", "0.5", "--alpha", "0.999999").stdout)
+    assert 0 < out["Delta_star"] < 1e-5 and out["T_star"] > 1e10

@@ -78,6 +78,12 @@ def main(argv=None):
                 {"k": k, "longitudinal": [[float(np.real(s)), float(np.imag(s))] for s in row],
                  "transverse": float(t)}
                 for k, row, t in zip(args.k, modes.longitudinal, modes.transverse)]
+        import math
+        bad = [k for k, v in out.items() if k != "modes" and not math.isfinite(v)]
+        if bad:
+            return _fail(3, f"no homogeneous steady state at finite temperature (Delta* = "
+                            f"{out['Delta_star']:g}; {', '.join(bad)} not finite): with alpha11 = alpha22 "
+                            "= alpha12 = 1 the energy injection is never balanced")
     except ParameterError as exc:
         return _fail(2, str(exc))
     except HSSNotFound as exc:

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import mpmath
 import numpy as np
 
 from . import _backend as B
@@ -47,8 +48,12 @@ class SteadyState:
 
     @property
     def T_star(self):
-        """T* = 2T/(mbar Delta^2) = 1/Delta*^2."""
-        return 1 / self.delta_star**2
+        """T* = 2T/(mbar Delta^2) = 1/Delta*^2 (infinite when Delta* = 0: with all alpha_ij = 1
+        the injection is never balanced and the HSS is only the limit T -> infinity)."""
+        if B.is_mp(self.delta_star):
+            return 1 / self.delta_star**2 if self.delta_star != 0 else mpmath.inf
+        with np.errstate(divide="ignore"):
+            return np.divide(1.0, np.square(self.delta_star))
 
 
 def gammas_from_ratio(mix, t):
