@@ -1,8 +1,9 @@
 """Benchmark of the DSMC kernels (deltamix.dsmc) on one core.
 
 Prints accepted collisions per second and candidate pairs per second (median of several
-repeats, each a fresh stretch of the steady state) for the numba kernel and for the pure-numpy
-reference backend, and their ratio. Both wall-clock and process CPU time are measured (on a
+repeats, each a fresh stretch of the steady state) for the numba kernel (default majorant,
+uniform sigma_hat, and the opt-in ``majorant="speed_classes"``) and for the pure-numpy
+reference backend, and their ratios. Both wall-clock and process CPU time are measured (on a
 shared machine the CPU-time rate is the more stable one); the load average is printed.
 
     NUMBA_NUM_THREADS=1 PYTHONPATH=lib python benchmarks/bench_dsmc.py [--quick]
@@ -29,7 +30,11 @@ CASES = {
     "mech. equiv. alpha=0.9, N=1e4": (Mixture.common(1.0, 1.0, 0.5, 0.9), 10_000),
     "Fig1a alpha=0.9, N=1e3": (Mixture.common(4.0, 2.0, 0.5, 0.9), 1_000),
     "Fig1a alpha=0.9, N=1e5": (Mixture.common(4.0, 2.0, 0.5, 0.9), 100_000),
+    "Fig1b alpha=0.7, N=1e4, d=3": (Mixture.common(0.5, 0.2, 0.5, 0.7, dim=3), 10_000),
 }
+# (backend, sigma_sampling, majorant, collisions per repeat, repeats)
+VARIANTS = (("numba", "kernel", "species_max", 5e6, 5), ("numba", "kernel", "speed_classes", 5e6, 5),
+            ("numba", "uniform", "species_max", 2e6, 3), ("numpy", "uniform", "species_max", 2e5, 3))
 
 
 def _steady_system(mix, N, backend, sigma_sampling="kernel"):
@@ -47,10 +52,14 @@ def _steady_system(mix, N, backend, sigma_sampling="kernel"):
     return v, s, rng
 
 
-def _advance(v, s, rng, backend, sigma_sampling, n_samples):
+def _advance(v, s, rng, backend, sigma_sampling, n_samples, majorant="species_max"):
     state = np.zeros(6)
     out = np.zeros((n_samples, K.N_COLS))
-    if backend == "numba":
+    if majorant == "speed_classes":
+        K.run_classes(v, s["N1"], s["masses"], s["alphas"], s["delta"], s["pref"], n_samples,
+                      s["coll_per_sample"], rng, state, out, dsmc.SPEED_CLASSES_FILL,
+                      dsmc.SPEED_CLASSES_MAX)
+    elif backend == "numba":
         mode = K.MODE_KERNEL if sigma_sampling == "kernel" else K.MODE_UNIFORM
         if s["d"] == 2 and mode == K.MODE_KERNEL:
             K.run2d(v, s["N1"], s["masses"], s["alphas"], s["delta"], s["pref"], n_samples,
@@ -63,13 +72,14 @@ def _advance(v, s, rng, backend, sigma_sampling, n_samples):
     return state
 
 
-def measure(mix, N, backend, sigma_sampling="kernel", collisions=5e6, repeats=5):
+def measure(mix, N, backend, sigma_sampling="kernel", collisions=5e6, repeats=5,
+            majorant="species_max"):
     v, s, rng = _steady_system(mix, N, backend, sigma_sampling)
     n_samples = max(1, int(round(collisions / s["coll_per_sample"])))
     rows = []
     for _ in range(repeats):
         w0, c0 = time.perf_counter(), time.process_time()
-        st = _advance(v, s, rng, backend, sigma_sampling, n_samples)
+        st = _advance(v, s, rng, backend, sigma_sampling, n_samples, majorant)
         w1, c1 = time.perf_counter(), time.process_time()
         rows.append((st[1] / (w1 - w0), st[2] / (w1 - w0), st[1] / (c1 - c0), st[2] / (c1 - c0)))
     med = np.median(np.array(rows), axis=0)
@@ -88,20 +98,28 @@ def main(argv=None):
     # compile outside the timing
     measure(Mixture.common(4.0, 2.0, 0.5, 0.9), 500, "numba", collisions=1e4, repeats=1)
     measure(Mixture.common(4.0, 2.0, 0.5, 0.9), 500, "numba", "uniform", collisions=1e4, repeats=1)
-    print(f"{'case':34s} {'backend':15s} {'coll/s (CPU)':>13s} {'cand/s (CPU)':>13s} "
+    measure(Mixture.common(4.0, 2.0, 0.5, 0.9), 500, "numba", collisions=1e4, repeats=1,
+            majorant="speed_classes")
+    for d in (3,):
+        measure(Mixture.common(4.0, 2.0, 0.5, 0.9, dim=d), 500, "numba", collisions=1e4, repeats=1)
+    print(f"{'case':34s} {'backend':28s} {'coll/s (CPU)':>13s} {'cand/s (CPU)':>13s} "
           f"{'coll/s (wall)':>13s} {'accept':>7s}")
     for name, (mix, N) in CASES.items():
         res = {}
-        for backend, samp, coll, rep in (("numba", "kernel", 5e6, 5), ("numba", "uniform", 2e6, 3),
-                                          ("numpy", "uniform", 2e5, 3)):
+        for backend, samp, maj, coll, rep in VARIANTS:
             if backend == "numpy" and N > 10_000 and args.quick:
                 continue
-            r = measure(mix, N, backend, samp, collisions=coll * scale, repeats=max(2, int(rep * scale + 0.5)))
-            res[(backend, samp)] = r
-            print(f"{name:34s} {backend + '/' + samp:15s} {r['coll_cpu']:13.3e} {r['cand_cpu']:13.3e} "
+            r = measure(mix, N, backend, samp, collisions=coll * scale,
+                        repeats=max(2, int(rep * scale + 0.5)), majorant=maj)
+            res[(backend, samp, maj)] = r
+            label = f"{backend}/{samp}" + ("" if maj == "species_max" else f"/{maj}")
+            print(f"{name:34s} {label:28s} {r['coll_cpu']:13.3e} {r['cand_cpu']:13.3e} "
                   f"{r['coll_wall']:13.3e} {r['acceptance']:7.3f}", flush=True)
-        if ("numpy", "uniform") in res:
-            ratio = res[("numba", "kernel")]["coll_cpu"] / res[("numpy", "uniform")]["coll_cpu"]
+        base = res[("numba", "kernel", "species_max")]["coll_cpu"]
+        ratio = res[("numba", "kernel", "speed_classes")]["coll_cpu"] / base
+        print(f"{name:34s} ratio speed_classes : default = {ratio:.2f}")
+        if ("numpy", "uniform", "species_max") in res:
+            ratio = base / res[("numpy", "uniform", "species_max")]["coll_cpu"]
             print(f"{name:34s} ratio numba/kernel : numpy = {ratio:.1f}")
     print(f"load average after: {os.getloadavg()}")
 

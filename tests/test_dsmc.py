@@ -6,7 +6,9 @@ monocomponent closed form of Eq. (n2), the published xoshiro256** recurrence.
 """
 from __future__ import annotations
 
+import json
 import math
+import os
 
 import numpy as np
 import pytest
@@ -226,8 +228,9 @@ def test_elastic_gas_without_injection_relaxes_to_maxwellian_at_constant_tempera
         assert res.means["T1_over_T2"] == pytest.approx(1.0, abs=4 * res.stderrs["T1_over_T2"])
 
 
-@pytest.mark.parametrize("backend", ["numba", "numpy"])
-def test_equilibrium_collision_counts_match_boltzmann_rates_with_half_for_like_pairs(backend):
+@pytest.mark.parametrize("backend, majorant", [("numba", "species_max"), ("numba", "speed_classes"),
+                                               ("numpy", "species_max")])
+def test_equilibrium_collision_counts_match_boltzmann_rates_with_half_for_like_pairs(backend, majorant):
     """Elastic, Delta = 0: Maxwellian equilibrium. Collisions of type ij per unit volume and time
     = n_i n_j sigma_ij^(d-1) beta_d <|g_ij|> / (1 + delta_ij), with <|g|> = sqrt(2 T (1/m_i + 1/m_j))
     Gamma((d+1)/2)/Gamma(d/2) (n = 1, volume N)."""
@@ -236,7 +239,7 @@ def test_equilibrium_collision_counts_match_boltzmann_rates_with_half_for_like_p
     res = simulate_hss(3.0, 0.5, 0.3, 1.0, 1.0, 1.0, dim=d, delta=0.0, initial_temperature=1.0,
                        n_particles=N, n_replicas=2, relax_collisions_per_particle=0,
                        n_collisions_per_particle=400 if backend == "numba" else 100, seed=3,
-                       backend=backend)
+                       backend=backend, majorant=majorant)
     p = res.params["derived"]
     m1, m2 = p["masses"]
     s11, s22, s12 = p["sigmas"]
@@ -305,6 +308,47 @@ def test_kernel_and_uniform_direction_sampling_give_the_same_steady_state():
         assert abs(r.means[q] - s.means[q]) < 4 * math.hypot(r.err(q), s.err(q)), q
 
 
+@pytest.mark.parametrize("mix", [(4.0, 2.0, 0.5, 0.8, 0.8, 0.8), (1.0, 1.0, 0.5, 0.9, 0.9, 0.9)],
+                         ids=["fig1a_alpha0.8", "mech_equiv_alpha0.9"])
+def test_speed_class_majorant_gives_the_same_steady_state_as_the_default(mix):
+    """majorant="speed_classes" simulates the same jump process with another candidate stream:
+    T1/T2, Delta*, a2_1, a2_2 agree with the default within 3 combined standard errors (a Fig. 1
+    mixture and a mechanically equivalent one), and it rejects far fewer candidates."""
+    a = dict(n_particles=2000, n_replicas=4, n_collisions_per_particle=200, seed=21)
+    r = simulate_hss(*mix, **a)
+    s = simulate_hss(*mix, majorant="speed_classes", **a)
+    for q in ("T1_over_T2", "delta_star", "a2_1", "a2_2"):
+        assert abs(r.means[q] - s.means[q]) < 3 * math.hypot(r.err(q), s.err(q)), (q, r.means[q], s.means[q])
+    assert s.n_collisions / s.n_candidates > 2 * r.n_collisions / r.n_candidates
+    assert r.means != s.means                              # a different random stream
+
+
+def test_speed_class_majorant_is_deterministic_and_independent_of_chunking():
+    a = dict(n_particles=600, n_replicas=2, n_collisions_per_particle=30, seed=8, majorant="speed_classes")
+    mix = (2.0, 1.5, 0.4, 0.9, 0.8, 0.85)
+    r, s = simulate_hss(*mix, **a), simulate_hss(*mix, n_workers=2, **a)
+    assert r.means == s.means and np.array_equal(r.time_series["T"], s.time_series["T"])
+    assert simulate_hss(*mix, **dict(a, seed=9)).means != r.means
+    for d in (2, 3):
+        v, n1, masses, alphas, pref, st = _kernel_setup(N=500, n1=180, d=d)
+        va, sa, ka, oa = v.copy(), st.copy(), np.zeros(6), np.zeros((10, K.N_COLS))
+        K.run_classes(va, n1, masses, alphas, 1.0, pref, 10, 100, sa, ka, oa, 12, 32)
+        vb, sb, kb, ob = v.copy(), st.copy(), np.zeros(6), np.zeros((10, K.N_COLS))
+        K.run_classes(vb, n1, masses, alphas, 1.0, pref, 4, 100, sb, kb, ob[:4], 12, 32)
+        K.run_classes(vb, n1, masses, alphas, 1.0, pref, 6, 100, sb, kb, ob[4:], 12, 32)
+        assert np.array_equal(va, vb) and np.array_equal(oa, ob) and np.array_equal(ka, kb)
+        assert ka[1] == 1000 and ka[3] + ka[4] + ka[5] == 1000 and ka[2] >= 1000
+
+
+def test_speed_class_majorant_in_three_dimensions_matches_default():
+    a = dict(dim=3, n_particles=1500, n_replicas=4, n_collisions_per_particle=150, seed=31)
+    mix = (0.5, 0.2, 0.5, 0.7, 0.7, 0.7)
+    r = simulate_hss(*mix, **a)
+    s = simulate_hss(*mix, majorant="speed_classes", **a)
+    for q in ("T1_over_T2", "delta_star"):
+        assert abs(r.means[q] - s.means[q]) < 3 * math.hypot(r.err(q), s.err(q)), q
+
+
 def test_numpy_reference_and_numba_backends_agree_on_steady_state():
     """Two independent algorithms (majorant-frequency jump process; Nanbu-Babovsky time steps)."""
     a = dict(n_particles=1000, n_replicas=4, n_collisions_per_particle=100, seed=2)
@@ -351,6 +395,36 @@ def test_same_seed_gives_identical_file_bytes_and_other_seed_differs(tmp_path):
     assert not any(f.name.startswith(".tmp-") for f in tmp_path.iterdir())
 
 
+def test_saved_files_are_world_readable_and_time_series_are_optional(tmp_path):
+    import stat
+    res = simulate_hss(1.0, 1.0, 0.5, 0.9, 0.9, 0.9, n_particles=400, n_replicas=2,
+                       n_collisions_per_particle=10, seed=3)
+    full = dsmc.save_result(res, tmp_path / "full.json")
+    short = dsmc.save_result(res, tmp_path / "short.json", time_series=False)
+    for p in (full, short):
+        assert stat.S_IMODE(os.stat(p).st_mode) == 0o644
+    a, b = dsmc.load_result(full), dsmc.load_result(short)
+    assert a.means == b.means == res.means and a.stderrs == b.stderrs and a.params == b.params
+    assert set(a.time_series) == set(res.time_series) and b.time_series == {}
+    assert np.array_equal(a.time_series["T"], res.time_series["T"])
+    assert os.path.getsize(short) < os.path.getsize(full) / 2
+
+
+def test_cached_run_without_time_series_is_reused_and_rerun_when_they_are_asked_for(tmp_path, monkeypatch):
+    path = tmp_path / "run.json"
+    a = dict(n_particles=400, n_replicas=2, n_collisions_per_particle=10, seed=4)
+    mix = (1.0, 1.0, 0.5, 0.9, 0.9, 0.9)
+    first = dsmc.simulate_hss_cached(path, *mix, time_series=False, **a)
+    assert "time_series" not in json.loads(path.read_text())
+    calls = []
+    real = dsmc.simulate_hss
+    monkeypatch.setattr(dsmc, "simulate_hss", lambda *x, **k: calls.append(1) or real(*x, **k))
+    again = dsmc.simulate_hss_cached(path, *mix, time_series=False, **a)
+    assert calls == [] and again.means == first.means and again.time_series == {}
+    full = dsmc.simulate_hss_cached(path, *mix, **a)
+    assert calls == [1] and full.means == first.means and "T" in full.time_series
+
+
 def test_cached_run_is_loaded_when_parameters_match_and_rerun_otherwise(tmp_path, monkeypatch):
     path = tmp_path / "run.json"
     a = dict(n_particles=500, n_replicas=2, n_collisions_per_particle=20, seed=1)
@@ -381,6 +455,8 @@ def test_mixture_object_is_accepted():
     (dict(n_replicas=0), "n_replicas"),
     (dict(backend="cuda"), "backend"),
     (dict(sigma_sampling="x"), "sigma_sampling"),
+    (dict(majorant="bird"), "majorant"),
+    (dict(majorant="speed_classes", backend="numpy"), "majorant"),
     (dict(alpha12=1.5), "alpha12"),
     (dict(n_collisions_per_particle=0), "n_collisions_per_particle"),
 ])

@@ -617,3 +617,278 @@ def sample_directions(ghat, n, mode, rng):
         for c in range(d):
             out[i, c] = shat[c]
     return out
+
+
+# ----------------------------------------------------------------------------- speed classes
+# Opt-in majorant (``majorant="speed_classes"`` in deltamix.dsmc; mode KERNEL only). Exact: the
+# same jump process as ``run``, with a pair-dependent majorant instead of the per-type bound.
+#
+# Speeds are measured in the simulation frame: |g| = |v_k - v_l| <= s_k + s_l, s = |v|
+# (triangle inequality, any frame). Particles of species i are put in speed classes of width
+# h_i: class c = floor(s/h_i), bound b_k = (c + 1) h_i > s_k. The majorant of pair {k, l} of
+# type t is c_t (b_k + b_l), c_t = w_t sigma_t^(d-1) beta_d, so the total candidate rate is
+#     Lambda = sum_t c_t sum_{pairs of type t} (b_k + b_l) = A_1 B_1 + A_2 B_2,
+#     A_i = c_ii (N_i - 1) + c_ij N_j,   B_i = sum_{k in i} b_k = h_i M_i,  M_i = sum (c_k + 1)
+# (M_i an integer, updated exactly). A candidate is generated as an ordered pair: the lead k
+# with probability A_i b_k / Lambda (species, then class by a scan over the integer class
+# weights n_c (c + 1), then uniformly within the class), then the partner: with probability
+# c_ii (N_i - 1)/A_i uniformly among the other N_i - 1 particles of species i, otherwise
+# uniformly among the N_j of the other species. The unordered pair {k, l} is then produced
+# with probability c_t (b_k + b_l)/Lambda (both orders summed), and it is accepted with
+# probability |g|/(b_k + b_l) < 1: the acceptance rate of pair {k, l} is c_t |g|, the exact
+# rate. Classes are rebuilt from v (in particle order) at the start of every sample interval
+# with h_i = vmax_i / n_fill, and again whenever a particle would leave the n_max classes, so
+# the trajectory does not depend on how the run is split into calls.
+@nb.njit(cache=True, nogil=True)
+def _build_classes(v, n1, n_fill, n_max, h, cls, pos, members, cnt, M):
+    n, d = v.shape
+    for sp in range(2):
+        start = 0 if sp == 0 else n1
+        stop = n1 if sp == 0 else n
+        vm = math.sqrt(_speeds2_max(v, start, stop))
+        hh = vm * (1.0 + 1e-9) / n_fill
+        if not hh > 0.0:
+            hh = 1e-300
+        h[sp] = hh
+        M[sp] = 0
+        for c in range(n_max):
+            cnt[sp * n_max + c] = 0
+        for k in range(start, stop):
+            s2 = 0.0
+            for a in range(d):
+                s2 += v[k, a] * v[k, a]
+            c = int(math.sqrt(s2) / hh)
+            if c >= n_max:
+                c = n_max - 1
+            row = sp * n_max + c
+            cls[k] = c
+            pos[k] = cnt[row]
+            members[row, cnt[row]] = k
+            cnt[row] += 1
+            M[sp] += c + 1
+
+
+@nb.njit(inline="always", nogil=True)
+def _move_class(k, sp, new_c, n_max, cls, pos, members, cnt, M):
+    old = cls[k]
+    row = sp * n_max + old
+    p = pos[k]
+    last = members[row, cnt[row] - 1]
+    members[row, p] = last
+    pos[last] = p
+    cnt[row] -= 1
+    row = sp * n_max + new_c
+    members[row, cnt[row]] = k
+    pos[k] = cnt[row]
+    cnt[row] += 1
+    cls[k] = new_c
+    M[sp] += new_c - old
+
+
+@nb.njit(cache=True, nogil=True)
+def run_classes(v, n1, masses, alphas, delta, rate_prefactor, n_samples, coll_per_sample,
+                rng, state, out, n_fill, n_max):
+    """``run`` (mode KERNEL) with the speed-class majorant described above. Same arguments
+    (``rate_prefactor[t]`` = P_t w_t sigma_t^(d-1) beta_d), plus ``n_fill`` (classes up to the
+    largest speed at a rebuild) and ``n_max`` (> n_fill: classes available before a rebuild)."""
+    n, d = v.shape
+    n2 = n - n1
+    m1 = masses[0]
+    m2 = masses[1]
+    mu12 = m1 / (m1 + m2)
+    mu21 = m2 / (m1 + m2)
+    a11 = alphas[0]
+    a22 = alphas[1]
+    a12 = alphas[2]
+    twodelta = 2.0 * delta
+    # A_i = c_ii (N_i - 1) + c_12 N_j with c_ii = 2 pref_ii/(N_i (N_i - 1)), c_12 = pref_12/(N1 N2)
+    A1 = (2.0 * rate_prefactor[0] + rate_prefactor[2]) / n1
+    A2 = (2.0 * rate_prefactor[1] + rate_prefactor[2]) / n2
+    q1 = 2.0 * rate_prefactor[0] / (2.0 * rate_prefactor[0] + rate_prefactor[2])
+    q2 = 2.0 * rate_prefactor[1] / (2.0 * rate_prefactor[1] + rate_prefactor[2])
+    nrow = max(n1, n2)
+    members = np.empty((2 * n_max, nrow), dtype=np.int32)
+    cnt = np.zeros(2 * n_max, dtype=np.int64)
+    cls = np.empty(n, dtype=np.int64)
+    pos = np.empty(n, dtype=np.int64)
+    M = np.zeros(2, dtype=np.int64)
+    h = np.zeros(2)
+    g = np.zeros(d)
+    ghat = np.zeros(d)
+    shat = np.zeros(d)
+    t = state[0]
+    n_acc_tot = state[1]
+    n_cand_tot = state[2]
+    n_t0 = 0
+    n_t1 = 0
+    n_t2 = 0
+    invc = np.empty(n_max)
+    for c in range(n_max):
+        invc[c] = 1.0 / (c + 1)
+    f1l = (n1 - 1) / q1
+    f1u = n2 / (1.0 - q1)
+    f2l = (n2 - 1) / q2
+    f2u = n1 / (1.0 - q2)
+    for s in range(n_samples):
+        _build_classes(v, n1, n_fill, n_max, h, cls, pos, members, cnt, M)
+        w1 = A1 * h[0]
+        w2 = A2 * h[1]
+        iw1 = 1.0 / w1
+        iw2 = 1.0 / w2
+        lam1 = w1 * M[0]
+        lam = lam1 + w2 * M[1]
+        acc = 0
+        cand_since = 0
+        while acc < coll_per_sample:
+            cand_since += 1
+            # lead particle k with probability A_i b_k / Lambda
+            x = next_double(rng) * lam
+            if x < lam1:
+                sp = 0
+                y = x * iw1
+                base = 0
+            else:
+                sp = 1
+                y = (x - lam1) * iw2
+                base = n_max
+            c = 0
+            while c < n_max - 1:
+                wc = cnt[base + c] * (c + 1)
+                if y < wc:
+                    break
+                y -= wc
+                c += 1
+            nc = cnt[base + c]
+            if nc == 0:                      # rounding at the top end: take the last class
+                c = n_max - 1
+                while cnt[base + c] == 0:
+                    c -= 1
+                nc = cnt[base + c]
+                y = 0.0
+            j = int(y * invc[c])
+            if j >= nc:
+                j = nc - 1
+            k = members[base + c, j]
+            # partner
+            u = next_double(rng)
+            if sp == 0:
+                if u < q1:
+                    like = True
+                    ib = int(u * f1l)
+                    if ib >= n1 - 1:
+                        ib = n1 - 2
+                    if ib >= k:
+                        ib += 1
+                    l = ib
+                else:
+                    like = False
+                    ib = int((u - q1) * f1u)
+                    if ib >= n2:
+                        ib = n2 - 1
+                    l = n1 + ib
+            else:
+                if u < q2:
+                    like = True
+                    ib = int(u * f2l)
+                    if ib >= n2 - 1:
+                        ib = n2 - 2
+                    if n1 + ib >= k:
+                        ib += 1
+                    l = n1 + ib
+                else:
+                    like = False
+                    ib = int((u - q2) * f2u)
+                    if ib >= n1:
+                        ib = n1 - 1
+                    l = ib
+            spl = sp if like else 1 - sp
+            bsum = (cls[k] + 1) * h[sp] + (cls[l] + 1) * h[spl]
+            ua = next_double(rng)
+            if d == 2:
+                g0 = v[k, 0] - v[l, 0]
+                g1 = v[k, 1] - v[l, 1]
+                gabs = math.sqrt(g0 * g0 + g1 * g1)
+                if ua * bsum >= gabs:
+                    continue
+                p = gabs / bsum
+                # sigma_hat = c ghat + s ghat_perp, s uniform in [-1, 1] (as in run2d)
+                sn = 2.0 * (ua / p) - 1.0
+                cs = math.sqrt(max(0.0, 1.0 - sn * sn))
+                ig = 1.0 / gabs
+                h0 = g0 * ig
+                h1 = g1 * ig
+                shat[0] = cs * h0 - sn * h1
+                shat[1] = cs * h1 + sn * h0
+                gn = cs * gabs
+            else:
+                g2_ = 0.0
+                for a in range(d):
+                    g[a] = v[k, a] - v[l, a]
+                    g2_ += g[a] * g[a]
+                gabs = math.sqrt(g2_)
+                if ua * bsum >= gabs:
+                    continue
+                p = gabs / bsum
+                for a in range(d):
+                    ghat[a] = g[a] / gabs
+                _sample_direction_kernel(ghat, ua / p, rng, shat)
+                gn = 0.0
+                for a in range(d):
+                    gn += shat[a] * g[a]
+            if like:
+                if sp == 0:
+                    J = (1.0 + a11) * gn + twodelta
+                    n_t0 += 1
+                else:
+                    J = (1.0 + a22) * gn + twodelta
+                    n_t1 += 1
+                fk = 0.5 * J
+                fl = 0.5 * J
+            else:
+                J = (1.0 + a12) * gn + twodelta
+                n_t2 += 1
+                if sp == 0:
+                    fk = mu21 * J
+                    fl = mu12 * J
+                else:
+                    fk = mu12 * J
+                    fl = mu21 * J
+            sk = 0.0
+            sl = 0.0
+            for a in range(d):
+                v[k, a] -= fk * shat[a]
+                v[l, a] += fl * shat[a]
+                sk += v[k, a] * v[k, a]
+                sl += v[l, a] * v[l, a]
+            acc += 1
+            ck = int(math.sqrt(sk) / h[sp])
+            cl = int(math.sqrt(sl) / h[spl])
+            if ck != cls[k] or cl != cls[l]:
+                t += cand_since / lam
+                n_cand_tot += cand_since
+                cand_since = 0
+                if ck >= n_max or cl >= n_max:
+                    _build_classes(v, n1, n_fill, n_max, h, cls, pos, members, cnt, M)
+                    w1 = A1 * h[0]
+                    w2 = A2 * h[1]
+                    iw1 = 1.0 / w1
+                    iw2 = 1.0 / w2
+                else:
+                    if ck != cls[k]:
+                        _move_class(k, sp, ck, n_max, cls, pos, members, cnt, M)
+                    if cl != cls[l]:
+                        _move_class(l, spl, cl, n_max, cls, pos, members, cnt, M)
+                lam1 = w1 * M[0]
+                lam = lam1 + w2 * M[1]
+        t += cand_since / lam
+        n_cand_tot += cand_since
+        n_acc_tot += acc
+        out[s, COL_COLL] = n_acc_tot
+        out[s, COL_TIME] = t
+        moments(v, n1, masses, out[s])
+    state[0] = t
+    state[1] = n_acc_tot
+    state[2] = n_cand_tot
+    state[3] += n_t0
+    state[4] += n_t1
+    state[5] += n_t2

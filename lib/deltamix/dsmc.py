@@ -38,6 +38,15 @@ __all__ = [
 
 ALGORITHM_VERSION = "dsmc-2"
 
+# candidate-pair majorants of the numba backend (docs/dsmc.md): "species_max" (default) bounds
+# |g| by vmax_i + vmax_j for every pair of the type; "speed_classes" by b_k + b_l, b the upper
+# edge of the particle's speed class (exact as well, 3x fewer rejections but slower per collision
+# because of the class bookkeeping; a different random stream)
+MAJORANTS = ("species_max", "speed_classes")
+# speed classes: classes up to the largest speed at a rebuild, and available before a rebuild
+SPEED_CLASSES_FILL = 12
+SPEED_CLASSES_MAX = 32
+
 # steady-state quantities reported (means and standard errors)
 QUANTITIES = ("T1_over_T2", "delta_star", "T_star", "gamma1", "gamma2", "T", "T1", "T2",
               "a2_1", "a2_2", "collision_frequency", "collision_frequency_reduced")
@@ -132,8 +141,9 @@ class DSMCResult:
         return "\n".join(lines)
 
     # serialisation ---------------------------------------------------------------------------
-    def to_dict(self):
-        return {
+    def to_dict(self, time_series=True):
+        """JSON-serialisable dict; ``time_series=False`` leaves the time series out."""
+        d = {
             "format": "deltamix-dsmc-result",
             "params": self.params,
             "means": self.means,
@@ -147,8 +157,10 @@ class DSMCResult:
             "n_candidates": int(self.n_candidates),
             "collisions_by_type": self.collisions_by_type,
             "relax_index": int(self.relax_index),
-            "time_series": {k: np.asarray(v).tolist() for k, v in self.time_series.items()},
         }
+        if time_series:
+            d["time_series"] = {k: np.asarray(v).tolist() for k, v in self.time_series.items()}
+        return d
 
     @classmethod
     def from_dict(cls, d):
@@ -160,17 +172,19 @@ class DSMCResult:
                    replica_values=d["replica_values"],
                    n_collisions=d["n_collisions"], n_candidates=d["n_candidates"],
                    collisions_by_type=d["collisions_by_type"], relax_index=d["relax_index"],
-                   time_series={k: np.asarray(v, dtype=float) for k, v in d["time_series"].items()})
+                   time_series={k: np.asarray(v, dtype=float)
+                                for k, v in d.get("time_series", {}).items()})
 
 
-def save_result(result: DSMCResult, path):
+def save_result(result: DSMCResult, path, time_series=True):
     """Write ``result`` as JSON to ``path`` atomically (temporary file in the same directory,
-    then os.replace). Sorted keys, exact float repr, no timestamps: the same run gives the same
-    bytes."""
+    then os.replace), with mode 0644. Sorted keys, exact float repr, no timestamps: the same run
+    gives the same bytes. ``time_series=False`` writes everything but the time series
+    (``load_result`` then gives ``time_series == {}``)."""
     path = os.fspath(path)
     dirname = os.path.dirname(os.path.abspath(path))
     os.makedirs(dirname, exist_ok=True)
-    text = json.dumps(result.to_dict(), sort_keys=True, separators=(",", ":"))
+    text = json.dumps(result.to_dict(time_series=time_series), sort_keys=True, separators=(",", ":"))
     fd, tmp = tempfile.mkstemp(prefix=".tmp-", suffix=".json", dir=dirname)
     try:
         with os.fdopen(fd, "w") as fh:
@@ -178,6 +192,7 @@ def save_result(result: DSMCResult, path):
             fh.write("\n")
             fh.flush()
             os.fsync(fh.fileno())
+        os.chmod(tmp, 0o644)                    # mkstemp creates 0600
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):
@@ -187,6 +202,7 @@ def save_result(result: DSMCResult, path):
 
 
 def load_result(path) -> DSMCResult:
+    """Read a file written by ``save_result`` (with or without the time series)."""
     with open(path) as fh:
         return DSMCResult.from_dict(json.load(fh))
 
@@ -269,7 +285,8 @@ def _canonical(mass_ratio=None, diameter_ratio=None, x1=None, alpha11=None, alph
                alpha12=None, *, dim=2, n_particles=10_000, n_collisions_per_particle=200.0,
                relax_collisions_per_particle=None, n_replicas=4, seed=0, delta=1.0,
                sample_every=1.0, n_blocks=10, backend="numba", sigma_sampling="kernel",
-               initial="maxwellian", initial_temperature=None, progress=False, n_workers=1):
+               initial="maxwellian", initial_temperature=None, progress=False, n_workers=1,
+               majorant="species_max"):
     """Validated, JSON-serialisable dict of the parameters that determine a run's output."""
     mix = _mixture(mass_ratio, diameter_ratio, x1, alpha11, alpha22, alpha12, dim)
     d = mix.dim
@@ -297,6 +314,10 @@ def _canonical(mass_ratio=None, diameter_ratio=None, x1=None, alpha11=None, alph
     if initial_temperature is not None:
         initial_temperature = _check_pos_float("initial_temperature", initial_temperature)
     _check_pos_int("n_workers", n_workers, 1)
+    if majorant not in MAJORANTS:
+        raise ValueError(f"majorant must be one of {MAJORANTS}; got {majorant!r}")
+    if majorant == "speed_classes" and (backend != "numba" or sigma_sampling != "kernel"):
+        raise ValueError("majorant='speed_classes' needs backend='numba' and sigma_sampling='kernel'")
     p = {"algorithm": ALGORITHM_VERSION}
     p.update({k: float(_f(v)) if k != "dim" else int(v) for k, v in mix.as_dict().items()})
     p.update(dict(n_particles=N, n_collisions_per_particle=ncpp,
@@ -304,6 +325,10 @@ def _canonical(mass_ratio=None, diameter_ratio=None, x1=None, alpha11=None, alph
                   seed=seed, delta=delta, sample_every=sample_every, n_blocks=n_blocks,
                   backend=backend, sigma_sampling=sigma_sampling, initial=initial,
                   initial_temperature=initial_temperature))
+    if majorant != "species_max":
+        # only non-default values are recorded, so default runs keep their parameters (and
+        # file bytes, and cache keys) of before the option existed
+        p["majorant"] = majorant
     return p, mix
 
 
@@ -456,7 +481,11 @@ def _run_replica(p, s, seedseq, progress_cb=None):
     i = 1
     while i < S:
         n = min(chunk, S - i)
-        if p["backend"] == "numba" and s["d"] == 2 and mode == K.MODE_KERNEL:
+        if p.get("majorant", "species_max") == "speed_classes":
+            K.run_classes(v, s["N1"], s["masses"], s["alphas"], s["delta"], s["pref"], n,
+                          s["coll_per_sample"], rng, state, out[i:i + n],
+                          SPEED_CLASSES_FILL, SPEED_CLASSES_MAX)
+        elif p["backend"] == "numba" and s["d"] == 2 and mode == K.MODE_KERNEL:
             K.run2d(v, s["N1"], s["masses"], s["alphas"], s["delta"], s["pref"], n,
                     s["coll_per_sample"], rng, state, out[i:i + n])
         elif p["backend"] == "numba":
@@ -558,7 +587,7 @@ def simulate_hss(mass_ratio, diameter_ratio=None, x1=None, alpha11=None, alpha22
                  relax_collisions_per_particle=None, n_replicas=4, seed=0, delta=1.0,
                  sample_every=1.0, n_blocks=10, backend="numba", sigma_sampling="kernel",
                  initial="maxwellian", initial_temperature=None, progress=False,
-                 n_workers=1) -> DSMCResult:
+                 n_workers=1, majorant="species_max") -> DSMCResult:
     """DSMC of the homogeneous Delta-model mixture, Eqs. (1.1)-(1.4) with g = 0; measures the
     HSS that Eq. (n1) (with the Maxwellian rates 1.29.2) approximates.
 
@@ -585,6 +614,12 @@ def simulate_hss(mass_ratio, diameter_ratio=None, x1=None, alpha11=None, alpha22
         (deltamix.steady_state.solve_hss, with its T1/T2), or T = 1/2 if delta = 0.
     progress : tqdm progress bar. n_workers : replicas run in parallel threads (no effect on
         the results).
+    majorant : "species_max" (default: |g| <= vmax_i + vmax_j for every candidate of type ij) or
+        "speed_classes" (opt-in, numba + kernel sampling only: |g| <= b_k + b_l with b the upper
+        edge of each particle's speed class; the same process, exact, acceptance ~0.63
+        instead of ~0.22, but the class bookkeeping makes it 0.7-0.8x as fast per collision on
+        the benchmark machine (docs/dsmc.md); a different random stream, so other numbers for
+        the same seed).
 
     Returns a ``DSMCResult``; the output is a deterministic function of the parameters.
     """
@@ -594,7 +629,7 @@ def simulate_hss(mass_ratio, diameter_ratio=None, x1=None, alpha11=None, alpha22
                         n_replicas=n_replicas, seed=seed, delta=delta, sample_every=sample_every,
                         n_blocks=n_blocks, backend=backend, sigma_sampling=sigma_sampling,
                         initial=initial, initial_temperature=initial_temperature,
-                        n_workers=n_workers)
+                        n_workers=n_workers, majorant=majorant)
     from . import _dsmc_kernels as K
     t_start = _time.perf_counter()
     s = _setup(p, mix)
@@ -673,19 +708,21 @@ def simulate_hss(mass_ratio, diameter_ratio=None, x1=None, alpha11=None, alpha22
                       runtime_s=_time.perf_counter() - t_start)
 
 
-def simulate_hss_cached(path, *args, **kwargs) -> DSMCResult:
+def simulate_hss_cached(path, *args, time_series=True, **kwargs) -> DSMCResult:
     """``simulate_hss(*args, **kwargs)``, unless ``path`` holds a result with the same
-    parameters (then it is loaded). The result is written to ``path`` atomically."""
+    parameters (then it is loaded). The result is written to ``path`` atomically (mode 0644);
+    ``time_series=False`` writes it without the time series (and accepts a file without them;
+    with ``time_series=True`` a file without them is rerun)."""
     p, _ = _canonical(*args, **kwargs)
     if os.path.exists(path):
         try:
             old = load_result(path)
         except (ValueError, KeyError, json.JSONDecodeError):
             old = None
-        if old is not None:
+        if old is not None and (old.time_series or not time_series):
             req = {k: v for k, v in old.params.items() if k != "derived"}
             if req == json.loads(json.dumps(p)):
                 return old
     res = simulate_hss(*args, **kwargs)
-    save_result(res, path)
+    save_result(res, path, time_series=time_series)
     return res
