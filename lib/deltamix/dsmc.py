@@ -33,7 +33,8 @@ import numpy as np
 __all__ = [
     "DSMCResult", "simulate_hss", "collision_rule", "save_result", "load_result",
     "simulate_hss_cached", "default_relaxation", "temperature_relaxation_rate",
-    "integrated_autocorrelation_time", "QUANTITIES",
+    "integrated_autocorrelation_time", "QUANTITIES", "run_point", "point_seed", "mixture_key",
+    "load_reference",
 ]
 
 ALGORITHM_VERSION = "dsmc-2"
@@ -726,3 +727,45 @@ def simulate_hss_cached(path, *args, time_series=True, **kwargs) -> DSMCResult:
     res = simulate_hss(*args, **kwargs)
     save_result(res, path, time_series=time_series)
     return res
+
+
+# ----------------------------------------------------------------------------- figure points
+MIXTURE_FIELDS = ("mass_ratio", "diameter_ratio", "x1", "alpha11", "alpha22", "alpha12")
+
+
+def point_seed(seed, index, alpha):
+    """Seed of one (mixture, alpha) point of a DSMC figure family: seed + 1000 index +
+    round(1000 alpha) (index = position of the mixture in the config's list)."""
+    return seed + 1000 * index + round(1000 * alpha)
+
+
+def run_point(label, index, spec, alpha, *, dim, n_particles, n_collisions_per_particle,
+              n_replicas, seed, n_workers=1, cache_dir="results/dsmc", time_series=True):
+    """One DSMC point of the figure family (notebooks fig_dsmc_hss, table_dsmc and
+    figures/data/dsmc_reference/make_reference.py share it): the mixture ``spec`` of the config
+    ({fixed: {...}, alpha: <swept name>, alpha12_rule: ...}) at ``alpha``, seeded by
+    ``point_seed``, cached in ``cache_dir`` under a name keyed by the sha256 of the parameters.
+    Returns (mixture, DSMCResult)."""
+    import hashlib
+    from pathlib import Path
+
+    from .segregation import mixture_grid
+    name = spec["alpha"]
+    mix = mixture_grid({**spec["fixed"], name: alpha}, dim=dim, alpha12_rule=spec.get("alpha12_rule"))
+    run = dict(n_particles=n_particles, n_collisions_per_particle=n_collisions_per_particle,
+               n_replicas=n_replicas, seed=point_seed(seed, index, alpha))
+    key = json.dumps({"dim": dim, "spec": spec, "alpha": alpha, **run}, sort_keys=True)
+    path = Path(cache_dir) / f"{label}_{name}{alpha:g}_{hashlib.sha256(key.encode()).hexdigest()[:16]}.json"
+    return mix, simulate_hss_cached(str(path), mix, n_workers=n_workers, time_series=time_series, **run)
+
+
+def mixture_key(params):
+    """Hashable key of a mixture from a result's ``params`` (the six ratios/alphas to 12 digits
+    and d), to match CI-sized points with reference points."""
+    return tuple(round(float(params[k]), 12) for k in MIXTURE_FIELDS) + (int(params["dim"]),)
+
+
+def load_reference(directory):
+    """{mixture_key: DSMCResult} for every result file (*.json) in ``directory``."""
+    from pathlib import Path
+    return {mixture_key(r.params): r for r in map(load_result, sorted(Path(directory).glob("*.json")))}

@@ -12,31 +12,16 @@ deltamix.dsmc.save_result (atomic), the time series dropped (means, standard err
 values, parameters and collision counts are kept).
 """
 import dataclasses
-import hashlib
-import json
 import sys
 import time
 from pathlib import Path
 
 import yaml
 
-from deltamix.dsmc import save_result, simulate_hss_cached
-from deltamix.segregation import mixture_grid
+from deltamix.dsmc import run_point, save_result
 
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parents[2]
-
-
-def point(label, index, spec, alpha, p, cache_dir):
-    """One DSMC point, as in the notebooks: (mixture, result)."""
-    name = spec["alpha"]
-    mix = mixture_grid({**spec["fixed"], name: alpha}, dim=p["dim"],
-                       alpha12_rule=spec.get("alpha12_rule"))
-    run = dict(n_particles=p["n_particles"], n_collisions_per_particle=p["n_collisions_per_particle"],
-               n_replicas=p["n_replicas"], seed=p["seed"] + 1000 * index + round(1000 * alpha))
-    key = json.dumps({"dim": p["dim"], "spec": spec, "alpha": alpha, **run}, sort_keys=True)
-    path = Path(cache_dir) / f"{label}_{name}{alpha:g}_{hashlib.sha256(key.encode()).hexdigest()[:16]}.json"
-    return mix, simulate_hss_cached(str(path), mix, n_workers=p["n_workers"], **run)
 
 
 def main():
@@ -47,7 +32,10 @@ def main():
     for index, (label, spec) in enumerate(p["mixtures"].items()):
         for alpha in p["alphas"]:
             t = time.perf_counter()
-            _, res = point(label, index, spec, alpha, p, cache_dir)
+            _, res = run_point(label, index, spec, alpha, dim=p["dim"], n_particles=p["n_particles"],
+                               n_collisions_per_particle=p["n_collisions_per_particle"],
+                               n_replicas=p["n_replicas"], seed=p["seed"], n_workers=p["n_workers"],
+                               cache_dir=cache_dir)
             slim = dataclasses.replace(res, time_series={})
             out = save_result(slim, HERE / f"{label}_alpha{alpha:g}.json")
             print(f"{label} alpha={alpha:g}: T1/T2 = {res.T1_over_T2:.6f}({res.err('T1_over_T2'):.1g}) "
