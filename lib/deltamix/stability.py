@@ -60,14 +60,19 @@ def _finite(name, x):
     return a
 
 
-def _check_mu_x1_d(mu, x1, d):
+def _check_mu_x1(mu, x1):
     mu = _finite("mu", mu)
     x1 = _finite("x1", x1)
-    d = _finite("d", d)
     if np.any(mu <= 0):
         raise ValueError(f"mu = m1/m2 must be > 0 (got {mu!r})")
     if np.any((x1 <= 0) | (x1 >= 1)):
         raise ValueError(f"x1 must lie in the open interval (0, 1) (got {x1!r})")
+    return mu, x1
+
+
+def _check_mu_x1_d(mu, x1, d):
+    mu, x1 = _check_mu_x1(mu, x1)
+    d = _finite("d", d)
     if np.any(d < 1):
         raise ValueError(f"d (dimension) must be >= 1 (got {d!r})")
     return mu, x1, d
@@ -144,12 +149,7 @@ def appendix_b_matrices(mu, x1, d, A, B, D, D_p, D_T, D_pp, L, lam, eta, zeta_U)
 
 def transverse_coefficient(mu, x1, eta):
     """c_perp in d w_perp/d tau = -c_perp k^2 w_perp: (1+mu)/(4(x2 + mu x1)) eta*, Eq. (2.3.2)."""
-    mu = _finite("mu", mu)
-    x1 = _finite("x1", x1)
-    if np.any(mu <= 0):
-        raise ValueError(f"mu = m1/m2 must be > 0 (got {mu!r})")
-    if np.any((x1 <= 0) | (x1 >= 1)):
-        raise ValueError(f"x1 must lie in the open interval (0, 1) (got {x1!r})")
+    mu, x1 = _check_mu_x1(mu, x1)
     eta = _finite("eta", eta)
     return (1.0 + mu) / (4.0 * (1.0 - x1 + mu * x1)) * eta
 
