@@ -67,13 +67,11 @@ def main(argv=None):
         from .segregation import thermal_diffusion_factor
         c = coefficients(mix, precision=args.precision, dps=args.dps)
         out = c.as_dict()
-        out["Lambda"] = float(thermal_diffusion_factor(mix if args.precision == "float" else mix,
-                                                       args.gstar, coeffs=c))
+        out["Lambda"] = float(thermal_diffusion_factor(mix, args.gstar, coeffs=c))
         if args.k is not None:
             from .stability import modes_for_mixture
             import numpy as np
-            fl = {k: float(v) for k, v in out.items()}
-            modes = modes_for_mixture(mix, np.asarray(args.k), variant=args.variant)
+            modes = modes_for_mixture(mix, np.asarray(args.k), variant=args.variant, coeffs=c)
             out["modes"] = [
                 {"k": k, "longitudinal": [[float(np.real(s)), float(np.imag(s))] for s in row],
                  "transverse": float(t)}

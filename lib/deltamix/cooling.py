@@ -34,10 +34,11 @@ def _elastic_bracket(gi, gj, Mi, Mj, mu_ji, alpha, U, dg):
     return mu_ij * dg / gi + 0.5 * mu_ji * (1 - alpha) * U
 
 
-def pair_coefficients(gi, gj, Mi, Mj, mu_ji, alpha, cd, dg=None):
+def pair_coefficients(gi, gj, Mi, Mj, mu_ji, alpha, cd, dg=None, like=None):
     """F_ij of Eq. (1.29.2) as a quadratic in Delta*: (c0, c1, c2) with F = c0 + c1 D + c2 D^2.
-    ``dg`` = gamma_i - gamma_j if known more accurately than the difference of the inputs."""
-    sqpi = B.sqrt(B.pi(gi))
+    ``dg`` = gamma_i - gamma_j if known more accurately than the difference of the inputs;
+    ``like``: a number whose type (float or mpf) sets the precision of pi (default gi)."""
+    sqpi = B.sqrt(B.pi(gi if like is None else like))
     S = gi / Mi + gj / Mj
     rS = B.sqrt(S)
     th = Mi / gi
@@ -49,7 +50,7 @@ def pair_coefficients(gi, gj, Mi, Mj, mu_ji, alpha, cd, dg=None):
             -k * 2 * mu_ji * th * rS)
 
 
-def cooling_rate_coefficients(mix, gamma1, gamma2, dg12=None):
+def cooling_rate_coefficients(mix, gamma1, gamma2, dg12=None, like=None):
     """zeta_1*, zeta_2* of Eq. (1.29.2) as quadratics in Delta*: ((a0, a1, a2), (b0, b1, b2)).
     ``dg12`` = gamma1 - gamma2 if the caller knows it more accurately than the difference."""
     dgs = {(1, 1): 0.0, (2, 2): 0.0,
@@ -64,7 +65,7 @@ def cooling_rate_coefficients(mix, gamma1, gamma2, dg12=None):
         for j in (1, 2):
             xj, s, mu_ji, a, Mi, Mj = pairs[(i, j)]
             w = xj * s * mu_ji
-            c = pair_coefficients(g[i], g[j], Mi, Mj, mu_ji, a, cd, dg=dgs[(i, j)])
+            c = pair_coefficients(g[i], g[j], Mi, Mj, mu_ji, a, cd, dg=dgs[(i, j)], like=like)
             acc = [acc[q] + w * c[q] for q in range(3)]
         out.append(tuple(acc))
     return out[0], out[1]
@@ -76,19 +77,19 @@ def pair_term(gi, gj, Mi, Mj, mu_ji, alpha, delta, cd, derivatives=False):
     Returns F, or (F, dF/dgamma_i, dF/dgamma_j, dF/dDelta*) when ``derivatives`` is true; the
     partials treat gamma_i and gamma_j as independent (for i = j the caller adds both).
     """
-    sqpi = B.sqrt(B.pi(delta if B.is_mp(delta) else gi))
+    like = delta if B.is_mp(delta) else gi
+    c0, c1, c2 = pair_coefficients(gi, gj, Mi, Mj, mu_ji, alpha, cd, like=like)
+    F = c0 + delta * (c1 + delta * c2)
+    if not derivatives:
+        return F
+    F_D = c1 + 2 * delta * c2
+    # partials in gamma_i, gamma_j of the building blocks of pair_coefficients
+    sqpi = B.sqrt(B.pi(like))
     S = gi / Mi + gj / Mj
     rS = B.sqrt(S)
     th = Mi / gi
     U = th * S                      # = 1 + theta_ij
     a1 = 1 + alpha
-    F = (a1 * rS * _elastic_bracket(gi, gj, Mi, Mj, mu_ji, alpha, U, None)
-         - 2 * mu_ji * delta**2 * th * rS
-         + sqpi * delta * (1 - mu_ji * a1 * U))
-    F = 4 * cd * F
-    if not derivatives:
-        return F
-    # partials of the building blocks
     dS_i, dS_j = 1 / Mi, 1 / Mj
     drS_i, drS_j = 0.5 * dS_i / rS, 0.5 * dS_j / rS
     dth_i = -Mi / gi**2
@@ -103,7 +104,6 @@ def pair_term(gi, gj, Mi, Mj, mu_ji, alpha, delta, cd, derivatives=False):
 
     F_gi = dF(drS_i, dth_i, dU_i)
     F_gj = dF(drS_j, 0.0, dU_j)
-    F_D = 4 * cd * (-4 * mu_ji * delta * th * rS + sqpi * (1 - mu_ji * a1 * U))
     return F, F_gi, F_gj, F_D
 
 
@@ -123,18 +123,11 @@ def partial_cooling_rates(mix, gamma1, gamma2, delta_star):
     """Reduced partial cooling rates (zeta_1*, zeta_2*), Eq. (1.29.2), Maxwellian estimate.
 
     gamma1 = T1/T, gamma2 = T2/T (independent), delta_star = Delta/sqrt(2T/mbar).
+    Evaluated from the Delta*-quadratics of ``cooling_rate_coefficients``.
     """
-    cd = mix.cd
-    g = {1: gamma1, 2: gamma2}
-    out = []
-    pairs = species_pairs(mix)
-    for i in (1, 2):
-        z = 0
-        for j in (1, 2):
-            xj, s, mu_ji, a, Mi, Mj = pairs[(i, j)]
-            z = z + xj * s * mu_ji * pair_term(g[i], g[j], Mi, Mj, mu_ji, a, delta_star, cd)
-        out.append(z)
-    return out[0], out[1]
+    like = delta_star if B.is_mp(delta_star) else gamma1
+    z1, z2 = cooling_rate_coefficients(mix, gamma1, gamma2, like=like)
+    return tuple(c[0] + delta_star * (c[1] + delta_star * c[2]) for c in (z1, z2))
 
 
 def total_cooling_rate(mix, gamma1, gamma2, delta_star):

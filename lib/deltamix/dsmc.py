@@ -230,20 +230,15 @@ def _f(x):
 
 def _theory_state(mix, delta):
     """Maxwellian-theory HSS (n1): (Delta*, gamma1, gamma2); monocomponent fallback."""
+    from .cooling import delta_star_mono
+    from .steady_state import HSSNotFound, solve_hss
     try:
-        from .steady_state import solve_hss
         ss = solve_hss(mix)
         return _f(ss.delta_star), _f(ss.gamma1), _f(ss.gamma2)
-    except Exception:  # pragma: no cover - the fallback is only for a missing/failed solver
+    except HSSNotFound:  # pragma: no cover - only a start value: a monocomponent estimate
         x1 = _f(mix.x1)
         a = x1 * x1 * _f(mix.alpha11) + 2 * x1 * (1 - x1) * _f(mix.alpha12) + (1 - x1) ** 2 * _f(mix.alpha22)
-        return _delta_star_mono(a), 1.0, 1.0
-
-
-def _delta_star_mono(alpha):
-    """Zero of the monocomponent cooling rate (n2): [-sqrt(2pi) a + sqrt(2pi a^2 + 8(1-a^2))]/4."""
-    r = math.sqrt(2 * math.pi)
-    return (-r * alpha + math.sqrt(2 * math.pi * alpha**2 + 8 * (1 - alpha**2))) / 4
+        return float(delta_star_mono(a)), 1.0, 1.0
 
 
 def temperature_relaxation_rate(delta_star, dim, alpha):

@@ -90,9 +90,7 @@ def _indicator_at(x_name, xv, y_name, yv, fixed, gstar, dim, alpha12_rule):
     vals[x_name] = xv
     vals[y_name] = yv
     mix = mixture_grid(vals, dim=dim, alpha12_rule=alpha12_rule)
-    from .steady_state import solve_hss
-    hss = solve_hss(mix, errors="mask")
-    return segregation_indicator(mix, gstar, coeffs=coefficients(mix, hss=hss))
+    return segregation_indicator(mix, gstar, coeffs=coefficients(mix, errors="mask"))
 
 
 def marginal_curves(x_name, x_values, y_name, y_values, fixed, gstar, dim=2, alpha12_rule=None,
@@ -138,7 +136,7 @@ def marginal_curves(x_name, x_values, y_name, y_values, fixed, gstar, dim=2, alp
                     fa, fb = f(xa, py[k]), f(xb, py[k])
                     if np.isfinite(fa) and np.isfinite(fb) and fa * fb < 0:
                         px[k] = brentq(lambda t: f(t, py[k]), xa, xb, xtol=xtol * max(1.0, abs(xb)))
-                except Exception:   # keep the interpolated vertex if no HSS near it
+                except ValueError:  # brentq without a bracket: keep the interpolated vertex
                     pass
         curves.append(np.column_stack([px, py]))
     return MarginalCurves(x_name, y_name, x, y, Z, curves)

@@ -489,18 +489,18 @@ class MixtureModes(NamedTuple):
     coefficients: object
 
 
-def modes_for_mixture(mix, k, variant="derived", **coefficient_options):
+def modes_for_mixture(mix, k, variant="derived", coeffs=None, **coefficient_options):
     """Longitudinal eigenvalues (2.10.0) and transverse decay rate (2.3.2) for a Mixture.
 
-    Computes the reduced coefficients with ``deltamix.transport.coefficients(mix,
-    **coefficient_options)`` and feeds them to ``longitudinal_matrices(..., variant)`` and
-    ``longitudinal_modes``.
+    Uses ``coeffs`` (a ``transport.Coefficients`` already computed for ``mix``) or computes
+    them with ``deltamix.transport.coefficients(mix, **coefficient_options)``, and feeds them
+    to ``longitudinal_matrices(..., variant)`` and ``longitudinal_modes``.
     """
     from .transport import coefficients
-    co = coefficients(mix, **coefficient_options)
+    co = coeffs if coeffs is not None else coefficients(mix, **coefficient_options)
     mu = np.asarray(mix.mu, dtype=float)
     x1 = np.asarray(mix.x1, dtype=float)
-    d = np.asarray(mix.dim, dtype=float) if hasattr(mix, "dim") else 2.0
+    d = np.asarray(mix.dim, dtype=float)
     fl = lambda v: np.asarray(v, dtype=float)
     mats = longitudinal_matrices(mu, x1, d, fl(co.A), fl(co.B), fl(co.D), fl(co.D_p), fl(co.D_T),
                                  fl(co.D_pp), fl(co.L), fl(co.lam), fl(co.eta), fl(co.zeta_U),

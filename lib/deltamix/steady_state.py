@@ -57,13 +57,15 @@ class SteadyState:
 
 
 def gammas_from_ratio(mix, t):
-    """gamma1, gamma2 from t = T1/T2 and x1 gamma1 + x2 gamma2 = 1."""
+    """gamma1, gamma2 from t = T1/T2 and the definition of T, x1 gamma1 + x2 gamma2 = 1
+    (Eqs. 1.7, 1.9: T = x1 T1 + x2 T2)."""
     den = mix.x1 * t + mix.x2
     return t / den, 1 / den
 
 
 def delta0_of_ratio(mix, gamma1, gamma2):
-    """Non-negative zero in Delta* of zeta0*(gamma1, gamma2, Delta*), a quadratic in Delta*."""
+    """Non-negative zero in Delta* of zeta0* = x1 gamma1 zeta1* + x2 gamma2 zeta2* (Eq. 1.29.2),
+    a quadratic in Delta*: the total energy balance, one of the two conditions (n1)."""
     return _delta0(mix, gamma1, gamma2, *cooling_rate_coefficients(mix, gamma1, gamma2))
 
 
@@ -138,7 +140,6 @@ def solve_hss(mix: Mixture, precision="float", dps=40, errors="raise", tol=1e-15
     s = np.sign(G)
     change = (s[:-1] < 0) & (s[1:] > 0)
     exact = s == 0
-    nchange = change.sum(axis=0) + ((s[:-1] > 0) & (s[1:] < 0)).sum(axis=0)
     has = change.any(axis=0)
     k = np.argmax(change, axis=0)
     lo = us[k].copy(); hi = us[k + 1].copy()

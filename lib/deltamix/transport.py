@@ -60,14 +60,22 @@ def coefficients(mix, hss: SteadyState | None = None, root="printed", zeta_U_var
 
     errors="raise": HSSNotFound / NoNormalSolution name the failing mixtures; "mask": NaN there.
     """
+    if precision == "mp":
+        import mpmath
+        with mpmath.workdps(dps):          # every step of the chain at dps digits, not just the HSS
+            if not mix.is_mp:
+                mix = mix.to_mp()
+            if hss is None:
+                hss = solve_hss(mix, precision="mp", dps=dps)
+            return _chain(mix, hss, root, zeta_U_variant, errors)
+    if hss is None:
+        hss = solve_hss(mix, precision=precision, errors=errors)
+    return _chain(mix, hss, root, zeta_U_variant, errors)
+
+
+def _chain(mix, hss, root, zeta_U_variant, errors):
     from .viscosity import shear_viscosity
     from .cooling_first_order import zeta_U as zeta_U_fn
-    if hss is None:
-        hss = solve_hss(mix, precision=precision, dps=dps, **({"errors": errors} if precision == "float" else {}))
-        if precision == "mp" and not mix.is_mp:
-            import mpmath
-            with mpmath.workdps(dps):
-                mix = mix.to_mp()
     g1, g2, Ds = hss.gamma1, hss.gamma2, hss.delta_star
     ns = normal_solution(mix, hss, root=root, errors=errors)
     nuD = diffusion.nu_D(mix, g1, g2, Ds)
