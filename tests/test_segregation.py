@@ -84,6 +84,11 @@ def test_marginal_curves_find_every_branch_and_lie_on_lambda_zero():
                                                    "mass_ratio": curve[:, 1]}), 0.0)
         interior = (curve[:, 0] > x[0]) & (curve[:, 0] < x[-1]) & (curve[:, 1] > y[0]) & (curve[:, 1] < y[-1])
         assert np.all(np.abs(vals[interior]) < 1e-9 * scale)
+    # every refined vertex keeps one coordinate exactly on a grid line (refined along its edge),
+    # so rounding-level changes of the library cannot slide points along the curve
+    for curve in mc.curves:
+        on_grid = np.isin(curve[:, 0], x) | np.isin(curve[:, 1], y)
+        assert on_grid.all()
     for j in range(2, x.size - 1, 5):              # columns between grid lines
         xm = 0.5 * (x[j] + x[j + 1])
         yy = np.geomspace(y[0], y[-1], 400)       # independent fine evaluation along the column

@@ -99,8 +99,8 @@ def marginal_curves(x_name, x_values, y_name, y_values, fixed, gstar, dim=2, alp
 
     The sign-carrying indicator (``segregation_indicator``) is evaluated on the grid (one
     vectorised call); contourpy traces every zero-level line (all branches, closed or open);
-    each vertex is then refined by a bracketed 1-D root search (brentq) along the grid
-    direction in which its cell changes sign.
+    each vertex (which contourpy places on a grid edge) is then refined by a bracketed 1-D root
+    search (brentq) along that edge.
     """
     import contourpy
     from scipy.optimize import brentq
@@ -117,25 +117,35 @@ def marginal_curves(x_name, x_values, y_name, y_values, fixed, gstar, dim=2, alp
     f = lambda xv, yv: float(np.asarray(_indicator_at(x_name, xv, y_name, yv, fixed, gstar, dim,
                                                       alpha12_rule)))
     curves = []
+    span_x, span_y = np.ptp(tx), np.ptp(ty)
     for ln in lines:
         pts = np.array(ln, float)
         px = np.exp(pts[:, 0]) if log_x else pts[:, 0].copy()
         py = np.exp(pts[:, 1]) if log_y else pts[:, 1].copy()
         if refine:
             for k in range(len(px)):
-                # bracket along y within the enclosing cell, else along x
-                iy = np.clip(np.searchsorted(y, py[k]) - 1, 0, y.size - 2)
-                ix = np.clip(np.searchsorted(x, px[k]) - 1, 0, x.size - 2)
-                ya, yb = y[iy], y[iy + 1]
-                xa, xb = x[ix], x[ix + 1]
+                # contourpy puts every vertex on a grid edge: on a vertical edge (x = grid value)
+                # refine y inside that edge, on a horizontal edge refine x. Deciding by the edge,
+                # not by sign tests, keeps the refined points stable under rounding changes.
+                jx = int(np.argmin(np.abs(tx - pts[k, 0])))
+                jy = int(np.argmin(np.abs(ty - pts[k, 1])))
+                on_vertical = abs(tx[jx] - pts[k, 0]) <= 1e-9 * span_x
+                on_horizontal = abs(ty[jy] - pts[k, 1]) <= 1e-9 * span_y
                 try:
-                    fa, fb = f(px[k], ya), f(px[k], yb)
-                    if np.isfinite(fa) and np.isfinite(fb) and fa * fb < 0:
-                        py[k] = brentq(lambda t: f(px[k], t), ya, yb, xtol=xtol * max(1.0, abs(yb)))
-                        continue
-                    fa, fb = f(xa, py[k]), f(xb, py[k])
-                    if np.isfinite(fa) and np.isfinite(fb) and fa * fb < 0:
-                        px[k] = brentq(lambda t: f(t, py[k]), xa, xb, xtol=xtol * max(1.0, abs(xb)))
+                    if on_vertical:
+                        iy = int(np.clip(np.searchsorted(ty, pts[k, 1]) - 1, 0, y.size - 2))
+                        xv, (a, b) = x[jx], (y[iy], y[iy + 1])
+                        fa, fb = f(xv, a), f(xv, b)
+                        if np.isfinite(fa) and np.isfinite(fb) and fa * fb < 0:
+                            px[k] = xv
+                            py[k] = brentq(lambda t: f(xv, t), a, b, xtol=xtol * max(1.0, abs(b)))
+                    elif on_horizontal:
+                        ix = int(np.clip(np.searchsorted(tx, pts[k, 0]) - 1, 0, x.size - 2))
+                        yv, (a, b) = y[jy], (x[ix], x[ix + 1])
+                        fa, fb = f(a, yv), f(b, yv)
+                        if np.isfinite(fa) and np.isfinite(fb) and fa * fb < 0:
+                            py[k] = yv
+                            px[k] = brentq(lambda t: f(t, yv), a, b, xtol=xtol * max(1.0, abs(b)))
                 except ValueError:  # brentq without a bracket: keep the interpolated vertex
                     pass
         curves.append(np.column_stack([px, py]))
