@@ -19,14 +19,12 @@ def is_mp(*xs) -> bool:
 
 
 def sqrt(x):
-    if isinstance(x, (mpmath.mpf, mpmath.mpc)):
-        return mpmath.sqrt(x)
-    return np.sqrt(x)
+    return mpmath.sqrt(x) if is_mp(x) else np.sqrt(x)
 
 
-def pi(like=None):
-    """pi in the precision of ``like``."""
-    return +mpmath.pi if is_mp(like) else math.pi
+def pi(*likes):
+    """pi as an mpf (current precision) if any of ``likes`` is an mpmath number, else a float."""
+    return +mpmath.pi if is_mp(*likes) else math.pi
 
 
 def gamma(x, like=None):

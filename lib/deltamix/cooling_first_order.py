@@ -51,7 +51,7 @@ def xi_coefficients(mix, gamma1, gamma2, delta_star):
     xi_k* = x_k sum_j x_j s_kj^(d-1) mu_jk [3 cd (1-a^2) G_kj - 4 sqrt(pi) cd a Delta* - 4 cd Delta*^2/G_kj].
     """
     cd = mix.cd
-    sqpi = B.sqrt(B.pi(delta_star if B.is_mp(delta_star) else mix.x1))
+    sqpi = B.sqrt(B.pi(delta_star, mix.x1))
     g = {1: gamma1, 2: gamma2}
     x = {1: mix.x1, 2: mix.x2}
     pairs = species_pairs(mix)
@@ -76,7 +76,7 @@ def xi_coefficients_printed(mix, gamma1, gamma2, delta_star, corrected=False):
     """
     cd = mix.cd
     d = mix.dim
-    sqpi = B.sqrt(B.pi(delta_star if B.is_mp(delta_star) else mix.x1))
+    sqpi = B.sqrt(B.pi(delta_star, mix.x1))
     g = {1: gamma1, 2: gamma2}
     x = {1: mix.x1, 2: mix.x2}
     pairs = species_pairs(mix)
@@ -106,7 +106,7 @@ def omega_matrix(mix, gamma1, gamma2, delta_star):
                   + sqrt(pi) Delta* gamma_i - sqrt(pi) Delta* mu_ji (1+a) M_i G^2.
     """
     cd = mix.cd
-    sqpi = B.sqrt(B.pi(delta_star if B.is_mp(delta_star) else mix.x1))
+    sqpi = B.sqrt(B.pi(delta_star, mix.x1))
     D = delta_star
     g = {1: gamma1, 2: gamma2}
     pairs = species_pairs(mix)

@@ -14,7 +14,7 @@ def nu_D(mix, gamma1, gamma2, delta_star):
     """Eq. (a4): nu_D* = 2 cd (x1 mu12 + x2 mu21) [((theta1+theta2)/(theta1 theta2))^(1/2) (1+alpha12)
     + sqrt(pi) Delta*], theta_i = M_i/gamma_i."""
     th1, th2 = mix.M1 / gamma1, mix.M2 / gamma2
-    pi = B.pi(delta_star if B.is_mp(delta_star) else gamma1)
+    pi = B.pi(delta_star, gamma1)
     return 2 * mix.cd * (mix.x1 * mix.mu12 + mix.x2 * mix.mu21) * (
         B.sqrt((th1 + th2) / (th1 * th2)) * (1 + mix.alpha12) + B.sqrt(pi) * delta_star)
 

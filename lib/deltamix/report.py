@@ -44,3 +44,18 @@ def write_table(stem, columns, rows, caption, headers=None, formats=None, csv_pa
     tex += [r"\hline", r"\end{tabular}", r"\end{table}"]
     stem.with_suffix(".tex").write_text("\n".join(tex) + "\n")
     return "\n".join(md)
+
+
+_SYMBOLS = {"x1": "x_1", "diameter_ratio": r"\sigma_1/\sigma_2", "mass_ratio": "m_1/m_2",
+            "alpha": r"\alpha", "alpha11": r"\alpha_{11}", "alpha22": r"\alpha_{22}",
+            "alpha12": r"\alpha_{12}"}
+
+
+def parameter_label(fixed, g_star=None):
+    """Figure title from the fixed mixture parameters (names of segregation.mixture_grid) and
+    the reduced gravity, e.g. '$x_1=0.5$, $\\sigma_1/\\sigma_2=2$, $|g^*|\\to\\infty$'."""
+    parts = [f"${_SYMBOLS.get(k, k)}={float(v):g}$" for k, v in fixed.items()]
+    if g_star is not None:
+        g = float(g_star)
+        parts.append(r"$|g^*|\to\infty$" if g in (float("inf"), -float("inf")) else f"$g^*={g:g}$")
+    return ", ".join(parts)
