@@ -93,6 +93,16 @@ def _indicator_at(x_name, xv, y_name, yv, fixed, gstar, dim, alpha12_rule):
     return segregation_indicator(mix, gstar, coeffs=coefficients(mix, errors="mask"))
 
 
+def _root_on_edge(g, a, b, xtol):
+    """Root of g on the grid edge [a, b] by brentq, or None if g does not change sign there
+    (or is not finite at an end): the vertex then keeps its interpolated position."""
+    from scipy.optimize import brentq
+    ga, gb = g(a), g(b)
+    if not (np.isfinite(ga) and np.isfinite(gb) and ga * gb < 0):
+        return None
+    return brentq(g, a, b, xtol=xtol * max(1.0, abs(b)))
+
+
 def marginal_curves(x_name, x_values, y_name, y_values, fixed, gstar, dim=2, alpha12_rule=None,
                     log_x=False, log_y=False, refine=True, xtol=1e-12):
     """All branches of the marginal segregation curve Lambda = 0 in the (x, y) plane.
@@ -103,7 +113,6 @@ def marginal_curves(x_name, x_values, y_name, y_values, fixed, gstar, dim=2, alp
     search (brentq) along that edge.
     """
     import contourpy
-    from scipy.optimize import brentq
     x = np.asarray(x_values, float)
     y = np.asarray(y_values, float)
     if x.ndim != 1 or y.ndim != 1 or x.size < 2 or y.size < 2:
@@ -131,22 +140,17 @@ def marginal_curves(x_name, x_values, y_name, y_values, fixed, gstar, dim=2, alp
                 jy = int(np.argmin(np.abs(ty - pts[k, 1])))
                 on_vertical = abs(tx[jx] - pts[k, 0]) <= 1e-9 * span_x
                 on_horizontal = abs(ty[jy] - pts[k, 1]) <= 1e-9 * span_y
-                try:
-                    if on_vertical:
-                        iy = int(np.clip(np.searchsorted(ty, pts[k, 1]) - 1, 0, y.size - 2))
-                        xv, (a, b) = x[jx], (y[iy], y[iy + 1])
-                        fa, fb = f(xv, a), f(xv, b)
-                        if np.isfinite(fa) and np.isfinite(fb) and fa * fb < 0:
-                            px[k] = xv
-                            py[k] = brentq(lambda t: f(xv, t), a, b, xtol=xtol * max(1.0, abs(b)))
-                    elif on_horizontal:
-                        ix = int(np.clip(np.searchsorted(tx, pts[k, 0]) - 1, 0, x.size - 2))
-                        yv, (a, b) = y[jy], (x[ix], x[ix + 1])
-                        fa, fb = f(a, yv), f(b, yv)
-                        if np.isfinite(fa) and np.isfinite(fb) and fa * fb < 0:
-                            py[k] = yv
-                            px[k] = brentq(lambda t: f(t, yv), a, b, xtol=xtol * max(1.0, abs(b)))
-                except ValueError:  # brentq without a bracket: keep the interpolated vertex
-                    pass
+                if on_vertical:
+                    iy = int(np.clip(np.searchsorted(ty, pts[k, 1]) - 1, 0, y.size - 2))
+                    xv = x[jx]
+                    r = _root_on_edge(lambda t: f(xv, t), y[iy], y[iy + 1], xtol)
+                    if r is not None:
+                        px[k], py[k] = xv, r
+                elif on_horizontal:
+                    ix = int(np.clip(np.searchsorted(tx, pts[k, 0]) - 1, 0, x.size - 2))
+                    yv = y[jy]
+                    r = _root_on_edge(lambda t: f(t, yv), x[ix], x[ix + 1], xtol)
+                    if r is not None:
+                        px[k], py[k] = r, yv
         curves.append(np.column_stack([px, py]))
     return MarginalCurves(x_name, y_name, x, y, Z, curves)
