@@ -8,7 +8,8 @@ precomputation time is printed separately) for each N given, on the same random 
 (d = 2 by default), the ratios to (a), and the largest relative difference fast vs quadrature of
 the seven coefficients. Medians over repeats. Single core (OMP/BLAS
 threads set to 1 before numpy loads). Numbers measured on a loaded machine are only meaningful
-as ratios.
+as ratios; the fast path is also timed in CPU time (time.process_time: the time on one core,
+not counting the waits for it), with the paper's chain timed the same way.
 Run: .venv/bin/python benchmarks/bench_sonine.py [--n 2000] [--n-quad 200] [--orders 1,2,4] [--dim 2] [--repeats 3]
 """
 import argparse
@@ -32,13 +33,19 @@ def random_mixtures(n, dim, seed=2024):
                    a11, a22, 0.5 * (a11 + a22), dim=dim)
 
 
-def timed(fn, repeats):
+def timed(fn, repeats, clock=time.perf_counter):
     ts = []
     for _ in range(repeats):
-        t0 = time.perf_counter()
+        t0 = clock()
         fn()
-        ts.append(time.perf_counter() - t0)
+        ts.append(clock() - t0)
     return statistics.median(ts)
+
+
+def cpu_timed(fn, repeats):
+    """Median CPU time of this (single-threaded) process: the time on one core, which on a shared
+    machine does not count the time the process waited for it."""
+    return timed(fn, repeats, clock=time.process_time)
 
 
 def main():
@@ -51,6 +58,7 @@ def main():
     a = ap.parse_args()
     mix = random_mixtures(a.n, a.dim)
     t_paper = timed(lambda: coefficients(mix, errors="mask"), a.repeats)
+    tc_paper = cpu_timed(lambda: coefficients(mix, errors="mask"), a.repeats)
     print(f"d = {a.dim}, {a.n} mixtures, median of {a.repeats}")
     print(f"paper chain (a1)-(a6), (a5):   {a.n / t_paper:12.0f} mixtures/s")
     from deltamix.sonine import SONINE_KEYS
@@ -66,6 +74,9 @@ def main():
         t = timed(lambda: coefficients(mix, errors="mask", sonine_order=N, sonine_path="fast"), a.repeats)
         print(f"sonine_order = {N}, fast:       {a.n / t:12.1f} mixtures/s   ratio {t_paper / t:.2e}"
               f"   (tables precomputed once in {t_pre:.1f} s)")
+        tc = cpu_timed(lambda: coefficients(mix, errors="mask", sonine_order=N, sonine_path="fast"), a.repeats)
+        print(f"   CPU time: fast {a.n / tc:12.1f} mixtures/s, paper chain {a.n / tc_paper:12.1f} mixtures/s, "
+              f"ratio {tc_paper / tc:.2e}")
         q = coefficients(sub, errors="mask", sonine_order=N)
         f = coefficients(sub, errors="mask", sonine_order=N, sonine_path="fast")
         rel = max(float(np.nanmax(np.abs(getattr(f, k) - getattr(q, k)) / np.abs(getattr(q, k)))) for k in SONINE_KEYS)

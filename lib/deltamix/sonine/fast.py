@@ -108,55 +108,136 @@ def fourier_tables(kind, d, N):
     return np.moveaxis(cos_c, 0, 1), np.moveaxis(sin_c, 0, 1), S.shape[-1]
 
 
+def _degree_bounds(kind, N):
+    """(n_max(k), deg(k, l, n)): the degree in h of the test polynomial of order k, and the degree in
+    (cos phi, sin phi) of the h^n coefficient of the (k, l) integrand (every x, y factor is linear
+    in them, each power of h removes one): vector 2k+1 and 2k+2l+2-n, tensor 2k+2 and 2k+2l+4-n."""
+    if kind == "vector":
+        return (lambda k: 2 * k + 1), (lambda k, l, n: 2 * k + 2 * l + 2 - n)
+    return (lambda k: 2 * k + 2), (lambda k, l, n: 2 * k + 2 * l + 4 - n)
+
+
+#: coefficients the degree and parity bounds drop must be below this, relative to the largest
+#: (they are rounding noise of the FFT; checked when the plan is built)
+_DROP_TOL = 1e-13
+
+
 @functools.lru_cache(maxsize=16)
-def _compressed(kind, d, N):
-    """The tables of ``fourier_tables`` keeping only what can be non-zero: m <= n, and for each n
-    only the harmonics p = n (mod 2) (x'^2 = x^2 - 2h sigma.x + h^2: every power of h comes with a
-    factor of matching parity in (cos phi, sin phi); the dropped coefficients are < 1e-15 of the
-    largest, ``test_fast_path_matches_the_quadrature_path``). Returns, per parity e, (p indices,
-    [(n, m)] columns, table [2, 2 len(p), K*K*len(cols)])."""
-    cos_c, sin_c, nmax = fourier_tables(kind, d, N)
+def _plan(kind, d, N):
+    """The evaluation plan of ``raw_pair_integrals_fast``: only the coefficients that can be
+    non-zero, ordered so that the test order k uses a prefix of the features.
+
+    Unlike pairs: features (p, trig, n, m) = [cos p phi | sin p phi] binom(n, m) A^m C^(n-m) with
+    1 <= n <= n_max(k), m <= n, p = n (mod 2) (every power of h comes with a factor of matching
+    parity in cos phi, sin phi) and p <= deg(k, N, n) (``_degree_bounds``); sorted by the smallest
+    k that needs them, so block k is the prefix of length ``lens[k]``, with its table
+    ``tabs[k]`` [lens[k], 2 (own, cross) * K] (entries with p > deg(k, l, n) exactly zero).
+    Like pairs (theta_i = theta_j, phi = pi/4): the table at phi = pi/4 sampled directly with the
+    exact rule, [cols (n, m), 2 K K]. Raises if a dropped coefficient is not negligible."""
+    cos_c, sin_c, nmax = fourier_tables(kind, d, N)          # [2, p, k, l, n, m]
     K = N + 1
-    Kt = cos_c.shape[1] - 1
-    out = []
-    for e in (0, 1):
-        ps = np.arange(e, Kt + 1, 2)
-        cols = [(n, m) for n in range(e, nmax, 2) for m in range(n + 1)]
-        ni = np.array([c[0] for c in cols])
-        mi = np.array([c[1] for c in cols])
-        tabs = []
-        for t in range(2):
-            cs = cos_c[t][ps][:, :, :, ni, mi]           # [p, k, l, cols]
-            sn = sin_c[t][ps][:, :, :, ni, mi]
-            tabs.append(np.concatenate([cs, sn], axis=0).reshape(2 * len(ps), K * K * len(cols)))
-        out.append((ps, cols, np.stack(tabs)))
-    return out, nmax
+    nk, deg = _degree_bounds(kind, N)
+    keep = np.zeros(cos_c.shape, dtype=bool)
+    combos = []                                               # (kmin, p, trig, n, m)
+    for n in range(1, nmax):
+        for m in range(n + 1):
+            for p in range(n % 2, cos_c.shape[1], 2):
+                ks = [k for k in range(K) if n <= nk(k) and p <= deg(k, N, n)]
+                if not ks:
+                    continue
+                for trig in ((0, 1) if p > 0 else (0,)):
+                    combos.append((ks[0], p, trig, n, m))
+                for k in ks:
+                    for l in range(K):
+                        if p <= deg(k, l, n):
+                            keep[:, p, k, l, n, m] = True
+    nn, mm = np.meshgrid(np.arange(nmax), np.arange(nmax), indexing="ij")
+    used = (mm <= nn) & (nn >= 1)                               # the terms of (S6); the rest is never read
+    drop = ~keep & used
+    scale = max(np.abs(np.where(used, cos_c, 0)).max(), np.abs(np.where(used, sin_c, 0)).max())
+    dropped = max(np.abs(np.where(drop, cos_c, 0)).max(), np.abs(np.where(drop, sin_c, 0)).max())
+    if dropped > _DROP_TOL * scale:
+        raise RuntimeError(f"sonine.fast: a coefficient outside the degree/parity bounds is {dropped / scale:.1e} "
+                           f"of the largest ({kind}, d = {d}, N = {N}); the bounds are wrong")
+    combos.sort()
+    Kt1 = cos_c.shape[1]
+    kmin, p_, trig_, n_i, m_i = (np.array(v) for v in zip(*combos))
+    p_i = p_ + Kt1 * trig_                                    # column of [cos p phi | sin p phi]
+    ucols = sorted(set(zip(n_i.tolist(), m_i.tolist())))
+    col_n, col_m = (np.array(v) for v in zip(*ucols))
+    col_binom = np.array([math.comb(n, m) for n, m in ucols], float)
+    where = {c: i for i, c in enumerate(ucols)}
+    c_i = np.array([where[(int(n), int(m))] for n, m in zip(n_i, m_i)])
+    both = np.where(keep, cos_c, 0.0), np.where(keep, sin_c, 0.0)
+    lens, tabs = [], []
+    for k in range(K):
+        ln = int(np.sum(kmin <= k))
+        tab = np.zeros((ln, 2, K))
+        for t in (0, 1):
+            idx = np.nonzero(trig_[:ln] == t)[0]
+            # [2 (own, cross), p, l, n, m] at this k; advanced indices -> [len(idx), 2, l]
+            tab[idx] = both[t][:, p_[idx], k][np.arange(2)[None, :, None], np.arange(len(idx))[:, None, None],
+                                              np.arange(K)[None, None, :], n_i[idx][:, None, None],
+                                              m_i[idx][:, None, None]]
+        lens.append(ln)
+        tabs.append(tab.reshape(ln, 2 * K))
+    # like pairs: phi = pi/4 directly
+    like = _sample(kind, d, N, math.sqrt(0.5), math.sqrt(0.5), invariant_nodes(d, N))   # [2, k, l, n, m]
+    cols = [(n, m) for n in range(1, nmax) for m in range(n + 1)]
+    ln_, lm_ = np.array([c[0] for c in cols]), np.array([c[1] for c in cols])
+    like_tab = np.moveaxis(like[:, :, :, ln_, lm_], -1, 0).reshape(len(cols), 2 * K * K)
+    like_binom = np.array([math.comb(int(n), int(m)) for n, m in cols], float)
+    return dict(K=K, nmax=nmax, Kt1=Kt1, p_i=p_i, c_i=c_i, col_n=col_n, col_m=col_m, col_binom=col_binom, lens=lens,
+                tabsT=[np.ascontiguousarray(t.T) for t in tabs],
+                like_n=ln_, like_m=lm_, like_binom=like_binom, like_tab=like_tab)
 
 
-def raw_pair_integrals_fast(kind, d, N, cphi, sphi, A, C):
+def raw_pair_integrals_fast(kind, d, N, cphi, sphi, A, C, chunk=256):
     """(own, cross) raw integrals [m, k, l] from the precomputed tables (same as
-    ``elements.raw_pair_integrals`` to ~1e-12 relative; float only)."""
-    parts, nmax = _compressed(kind, d, int(N))
-    cphi, sphi, A, C = (np.atleast_1d(np.asarray(v, dtype=float)) for v in (cphi, sphi, A, C))
-    K = N + 1
-    Kt = max(ps.max() for ps, _, _ in parts)
-    z = np.empty((cphi.shape[0], Kt + 1), dtype=complex)                  # e^{i p phi} by recursion
-    z[:, 0] = 1
-    e1 = cphi + 1j * sphi
-    for p in range(1, Kt + 1):
-        z[:, p] = z[:, p - 1] * e1
-    n = np.arange(nmax)
-    Ap = A[:, None] ** n[None, :]
-    Cp = C[:, None] ** n[None, :]
-    own = np.zeros((cphi.shape[0], K * K))
-    cross = np.zeros_like(own)
-    for ps, cols, tab in parts:
-        feat = np.concatenate([z[:, ps].real, z[:, ps].imag], axis=1)    # [m, 2 len(p)]
-        ni = np.array([c[0] for c in cols])
-        mi = np.array([c[1] for c in cols])
-        binom = np.array([math.comb(int(a), int(b)) for a, b in cols], float)
-        poly = binom[None, :] * Ap[:, mi] * Cp[:, ni - mi]                 # [m, cols]
-        for t, acc in ((0, own), (1, cross)):
-            I = (feat @ tab[t]).reshape(-1, K * K, len(cols))
-            acc += np.einsum("bkc,bc->bk", I, poly)
-    return own.reshape(-1, K, K), cross.reshape(-1, K, K)
+    ``elements.raw_pair_integrals`` to ~1e-12 relative; float only). Per unlike pair and test
+    order k one matrix product of that order's table with the features (``_plan``; laid out
+    [feature, mixture], so that block k is a contiguous prefix of rows); like pairs
+    (cos phi = sin phi) use the table at phi = pi/4 and the powers of A and C alone."""
+    pl = _plan(kind, d, int(N))
+    K, nmax, Kt1 = pl["K"], pl["nmax"], pl["Kt1"]
+    cphi, sphi, A, C = np.broadcast_arrays(*(np.atleast_1d(np.asarray(v, dtype=float)) for v in (cphi, sphi, A, C)))
+    mtot = cphi.shape[0]
+    own = np.empty((mtot, K, K))
+    cross = np.empty((mtot, K, K))
+    like = cphi == sphi
+    for rows, is_like in ((np.nonzero(like)[0], True), (np.nonzero(~like)[0], False)):
+        for lo in range(0, rows.shape[0], chunk):
+            r = rows[lo:lo + chunk]
+            if r.shape[0] == mtot:
+                r = slice(None)                                          # one chunk of everything: no gathers
+            Ap, Cp = _powers(A[r], nmax), _powers(C[r], nmax)             # [n, mixture]
+            if is_like:
+                poly = pl["like_binom"][:, None] * Ap[pl["like_m"]] * Cp[pl["like_n"] - pl["like_m"]]
+                out = (pl["like_tab"].T @ poly).T.reshape(-1, 2, K, K)
+                own[r], cross[r] = out[:, 0], out[:, 1]
+                continue
+            cs, sn = cphi[r], sphi[r]
+            trig = np.empty((2 * Kt1, cs.shape[0]))                      # [cos p phi | sin p phi, mixture]
+            trig[0], trig[Kt1] = 1.0, 0.0
+            trig[1], trig[Kt1 + 1] = cs, sn
+            c2 = 2 * cs
+            for p in range(2, Kt1):                                      # Chebyshev recursion
+                np.subtract(c2 * trig[p - 1], trig[p - 2], out=trig[p])
+                np.subtract(c2 * trig[Kt1 + p - 1], trig[Kt1 + p - 2], out=trig[Kt1 + p])
+            poly = pl["col_binom"][:, None] * Ap[pl["col_m"]] * Cp[pl["col_n"] - pl["col_m"]]   # [(n, m), mixture]
+            F = trig[pl["p_i"]] * poly[pl["c_i"]]
+            res = np.empty((K, 2, K, cs.shape[0]))
+            for k in range(K):
+                np.matmul(pl["tabsT"][k], F[:pl["lens"][k]], out=res[k].reshape(2 * K, -1))
+            res = res.transpose(1, 3, 0, 2)                              # [own/cross, mixture, k, l]
+            own[r], cross[r] = res[0], res[1]
+    return own, cross
+
+
+def _powers(v, nmax):
+    """[v^0, ..., v^(nmax-1)] as rows (repeated products)."""
+    out = np.empty((nmax, v.shape[0]))
+    out[0] = 1.0
+    for n in range(1, nmax):
+        np.multiply(out[n - 1], v, out=out[n])
+    return out
