@@ -22,6 +22,9 @@ targets:
   - fig_g0
   - fig3
   - fig4
+  - fig_g0_sonine
+  - fig3_sonine
+  - fig4_sonine
   - table_hss
   - table_smallk
   - table_heat_flux
@@ -62,7 +65,8 @@ dimensions:
     results: results/d3
     rule_suffix: _d3
     build: dimension-dependent
-    params: {dim: 3, results_dir: ../results/d3/dsmc, reference_dir: ../figures/d3/data/dsmc}
+    params: {dim: 3, results_dir: ../results/d3/dsmc, reference_dir: ../figures/d3/data/dsmc,
+             sonine_order: 3, dsmc_points: null}
     run: {dim: 3}
 
 # Which parameter set of the simulation campaigns runs: `ci` (minutes) or `reference` (hours,
@@ -180,6 +184,47 @@ figures:
       x: {name: alpha, min: 0.1, max: 1.0, log: false}
       y: {name: mass_ratio, min: 0.1, max: 10.0, log: true}
       n_grid: 41
+
+  # The corrected Figs. figg0, 3, 4 (issue 17): the same notebook with the order-N Sonine Galerkin
+  # (docs/sonine_galerkin.md, fast path) drawn over the paper's curve, with the DSMC signs of
+  # fig_segregation_dsmc (d = 2); the paper's claims re-evaluated, not asserted
+  # (docs/what_converges.md). N = 4 in d = 2 and N = 3 in d = 3 (the d = 3 overlay): the fast
+  # path's tables for higher orders take minutes to build (docs/sonine_galerkin.md Sec. 8).
+  fig_g0_sonine:
+    notebook: notebooks/marginal_curves.ipynb
+    category: paper figure
+    caption: Fig. figg0 corrected (Lambda = 0 with the order-N Sonine Galerkin, the paper's curve dashed, DSMC signs)
+    outputs: [fig_g0_sonine.pdf, fig_g0_sonine.png, data/fig_g0_sonine.csv, data/fig_g0_sonine_grid.csv]
+    extra_inputs: [figures/data/fig_segregation_dsmc.csv]
+    params:
+      <<: *fig_g0_params
+      sonine_order: 4
+      name: fig_g0_sonine
+      dsmc_points: ../figures/data/fig_segregation_dsmc.csv
+
+  fig3_sonine:
+    notebook: notebooks/marginal_curves.ipynb
+    category: paper figure
+    caption: Fig. 3 corrected (Lambda = 0 with the order-N Sonine Galerkin, the paper's curve dashed, DSMC signs)
+    outputs: [fig3_sonine.pdf, fig3_sonine.png, data/fig3_sonine.csv, data/fig3_sonine_grid.csv]
+    extra_inputs: [figures/data/fig_segregation_dsmc.csv]
+    params:
+      <<: *fig3_params
+      sonine_order: 4
+      name: fig3_sonine
+      dsmc_points: ../figures/data/fig_segregation_dsmc.csv
+
+  fig4_sonine:
+    notebook: notebooks/marginal_curves.ipynb
+    category: paper figure
+    caption: Fig. 4 corrected (Lambda = 0 with the order-N Sonine Galerkin, the paper's curve dashed, DSMC signs)
+    outputs: [fig4_sonine.pdf, fig4_sonine.png, data/fig4_sonine.csv, data/fig4_sonine_grid.csv]
+    extra_inputs: [figures/data/fig_segregation_dsmc.csv]
+    params:
+      <<: *fig4_params
+      sonine_order: 4
+      name: fig4_sonine
+      dsmc_points: ../figures/data/fig_segregation_dsmc.csv
 
   table_hss:
     notebook: notebooks/table_hss.ipynb

@@ -26,11 +26,14 @@ class Claim:
 
 
 class Claims:
-    """The verdicts of one notebook; ``enforce``: fail at the first claim that does not hold."""
+    """The verdicts of one notebook; ``enforce``: fail at the first claim that does not hold;
+    ``mode``: why the claims are only reported when not enforced (shown in the verdict; default:
+    not the paper's dimension)."""
 
-    def __init__(self, enforce, context=""):
+    def __init__(self, enforce, context="", mode=None):
         self.enforce = bool(enforce)
         self.context = context
+        self.mode = mode
         self.claims: list[Claim] = []
 
     def check(self, claim, holds, why_not=""):
@@ -52,7 +55,7 @@ class Claims:
     def markdown(self):
         esc = lambda s: s.replace("|", "\\|").replace("\n", " ")
         mode = ("every claim asserted" if self.enforce else
-                "the claims evaluated, not asserted: this is not the paper's dimension")
+                self.mode or "the claims evaluated, not asserted: this is not the paper's dimension")
         lines = [f"**Verdict** ({mode}). {self.summary()}.", "", "| claim | verdict | why not |",
                  "|---|---|---|"]
         lines += [f"| {esc(c.claim)} | {'holds' if c.holds else '**does not hold**'} | "

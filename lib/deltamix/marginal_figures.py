@@ -106,17 +106,24 @@ def claims_text(figure):
     return GalleryText(f"## The paper's claims ({_figure(figure).context})\n{_figure(figure).claims}")
 
 
-def check_claims(figure, xs, ys, indicator, curves, dim):
+def check_claims(figure, xs, ys, indicator, curves, dim, theory=None):
     """The paper's statements about ``figure`` checked on the sign of Lambda on the grid
     (module docstring), asserted for d = 2 (``Claims(enforce=dim == 2)``); returns the
-    ``Claims`` record and a one-line summary of the shares of the signs."""
+    ``Claims`` record and a one-line summary of the shares of the signs. ``theory``: None for
+    the paper's coefficients; else the name of the theory the grid was computed with (e.g.
+    "Sonine order N = 4"): the same claims are then re-evaluated with it and reported, not
+    asserted."""
     f = _figure(figure)
     xs, ys = np.asarray(xs, float), np.asarray(ys, float)
     sign = np.sign(np.asarray(indicator, float))
     if sign.shape != (ys.size, xs.size):
         raise ValueError(f"indicator must have shape (len(ys), len(xs)) = {(ys.size, xs.size)}; "
                          f"got {sign.shape}")
-    claims = Claims(enforce=dim == 2, context=f"{f.context}, d = {dim}")
+    if theory is None:
+        claims = Claims(enforce=dim == 2, context=f"{f.context}, d = {dim}")
+    else:
+        claims = Claims(enforce=False, context=f"{f.context}, {theory}, d = {dim}",
+                        mode=f"the paper's claims re-evaluated with {theory}, not asserted")
     if figure == "fig_g0":
         claims.check("both signs of $\\Lambda$ occur, separated by a curve $\\Lambda=0$",
                      (sign > 0).any() and (sign < 0).any() and curves, "no marginal curve")
