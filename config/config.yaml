@@ -19,6 +19,7 @@ targets:
   - fig1_B
   - fig2_modes
   - fig2_modes_sonine
+  - fig2_modes_converged
   - fig_g0
   - fig3
   - fig4
@@ -65,8 +66,7 @@ dimensions:
     results: results/d3
     rule_suffix: _d3
     build: dimension-dependent
-    params: {dim: 3, results_dir: ../results/d3/dsmc, reference_dir: ../figures/d3/data/dsmc,
-             sonine_order: 3, dsmc_points: null}
+    params: {dim: 3, results_dir: ../results/d3/dsmc, reference_dir: ../figures/d3/data/dsmc}
     run: {dim: 3}
 
 # Which parameter set of the simulation campaigns runs: `ci` (minutes) or `reference` (hours,
@@ -119,6 +119,27 @@ figures:
       variant: derived    # stability matrices: derived, or printed (Eqs. 2.6-2.8 as printed)
       k_max: 0.5
       n_k: 101
+      name: fig2_modes
+      sonine_order: null  # the paper's coefficients
+
+  # The corrected Fig. 2 (issue 17): the modes with the converged Sonine coefficients (all seven,
+  # docs/sonine_galerkin.md; quadrature path, two mixtures) against the paper's, per case
+  fig2_modes_converged:
+    notebook: notebooks/fig2_modes.ipynb
+    category: paper figure
+    caption: Fig. 2 corrected (Re s_n(k) with the converged Sonine coefficients, solid, vs the paper's, dashed)
+    outputs: [fig2_modes_converged.pdf, fig2_modes_converged.png, data/fig2_modes_converged.csv]
+    params:
+      dim: 2
+      x1: 0.5
+      diameter_ratio: 0.2
+      mass_ratio: 0.5
+      alpha: 0.5
+      variant: derived
+      k_max: 0.5
+      n_k: 101
+      name: fig2_modes_converged
+      sonine_order: converged
 
   # Fig. 2's mixture with the first-Sonine heat flux (docs/heat_flux.md) next to Eq. (a6)
   fig2_modes_sonine:
@@ -154,6 +175,9 @@ figures:
       x: {name: diameter_ratio, min: 1.0, max: 4.0, log: false}
       y: {name: mass_ratio, min: 0.1, max: 10.0, log: true}
       n_grid: 41
+      name: null          # the outputs' stem: the figure
+      sonine_orders: null # the paper's D*, D_p*, D_T*
+      dsmc_points: null
 
   fig3:
     notebook: notebooks/marginal_curves.ipynb
@@ -169,6 +193,9 @@ figures:
       x: {name: alpha11, min: 0.1, max: 1.0, log: false}
       y: {name: mass_ratio, min: 0.1, max: 10.0, log: true}
       n_grid: 41
+      name: null          # the outputs' stem: the figure
+      sonine_orders: null # the paper's D*, D_p*, D_T*
+      dsmc_points: null
 
   fig4:
     notebook: notebooks/marginal_curves.ipynb
@@ -184,12 +211,16 @@ figures:
       x: {name: alpha, min: 0.1, max: 1.0, log: false}
       y: {name: mass_ratio, min: 0.1, max: 10.0, log: true}
       n_grid: 41
+      name: null          # the outputs' stem: the figure
+      sonine_orders: null # the paper's D*, D_p*, D_T*
+      dsmc_points: null
 
   # The corrected Figs. figg0, 3, 4 (issue 17): the same notebook with the order-N Sonine Galerkin
   # (docs/sonine_galerkin.md, fast path) drawn over the paper's curve, with the DSMC signs of
   # fig_segregation_dsmc (d = 2); the paper's claims re-evaluated, not asserted
-  # (docs/what_converges.md). N = 4 in d = 2 and N = 3 in d = 3 (the d = 3 overlay): the fast
-  # path's tables for higher orders take minutes to build (docs/sonine_galerkin.md Sec. 8).
+  # (docs/what_converges.md). sonine_orders and dsmc_points by dimension: N = 4 in d = 2, N = 3
+  # in d = 3 (the fast path's tables for higher orders take minutes to build,
+  # docs/sonine_galerkin.md Sec. 8); no segregation DSMC in d = 3. The paper's entries pass null.
   fig_g0_sonine:
     notebook: notebooks/marginal_curves.ipynb
     category: paper figure
@@ -198,9 +229,9 @@ figures:
     extra_inputs: [figures/data/fig_segregation_dsmc.csv]
     params:
       <<: *fig_g0_params
-      sonine_order: 4
       name: fig_g0_sonine
-      dsmc_points: ../figures/data/fig_segregation_dsmc.csv
+      sonine_orders: {2: 4, 3: 3}
+      dsmc_points: {2: ../figures/data/fig_segregation_dsmc.csv}
 
   fig3_sonine:
     notebook: notebooks/marginal_curves.ipynb
@@ -210,9 +241,9 @@ figures:
     extra_inputs: [figures/data/fig_segregation_dsmc.csv]
     params:
       <<: *fig3_params
-      sonine_order: 4
       name: fig3_sonine
-      dsmc_points: ../figures/data/fig_segregation_dsmc.csv
+      sonine_orders: {2: 4, 3: 3}
+      dsmc_points: {2: ../figures/data/fig_segregation_dsmc.csv}
 
   fig4_sonine:
     notebook: notebooks/marginal_curves.ipynb
@@ -222,9 +253,9 @@ figures:
     extra_inputs: [figures/data/fig_segregation_dsmc.csv]
     params:
       <<: *fig4_params
-      sonine_order: 4
       name: fig4_sonine
-      dsmc_points: ../figures/data/fig_segregation_dsmc.csv
+      sonine_orders: {2: 4, 3: 3}
+      dsmc_points: {2: ../figures/data/fig_segregation_dsmc.csv}
 
   table_hss:
     notebook: notebooks/table_hss.ipynb

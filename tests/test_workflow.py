@@ -142,14 +142,17 @@ def test_notebooks_follow_the_convention():
 
 def test_notebook_defaults_equal_the_config_parameters():
     """Run interactively with its defaults, a notebook draws the same figure as the workflow. A
-    notebook that several entries run (notebooks/marginal_curves.ipynb: fig_g0, fig3, fig4) has
-    one of them as defaults, the entry its `figure` default names, and every entry that runs it
-    passes the same parameter names with its own name as `figure`."""
+    notebook that several entries run (notebooks/marginal_curves.ipynb: fig_g0, fig3, fig4 and
+    their corrected versions *_sonine) has one of them as defaults, the entry its `figure` default
+    names, and every entry that runs it passes the same parameter names with its own name as
+    `name` or, where `name` is null, as `figure` (notebooks/fig2_modes.ipynb: fig2_modes and
+    fig2_modes_converged, by `name`)."""
     entry_params = _common_helpers(REPO)["entry_params"]     # as the ci build passes them
     by_notebook = {}
     for name, e in CONFIG["figures"].items():
         by_notebook.setdefault(e["notebook"], []).append(name)
-    assert by_notebook["notebooks/marginal_curves.ipynb"] == ["fig_g0", "fig3", "fig4"]
+    assert by_notebook["notebooks/marginal_curves.ipynb"] == ["fig_g0", "fig3", "fig4", "fig_g0_sonine",
+                                                              "fig3_sonine", "fig4_sonine"]
     for notebook, names in by_notebook.items():
         path = REPO / notebook
         if not path.exists():
@@ -160,7 +163,7 @@ def test_notebook_defaults_equal_the_config_parameters():
         exec(source, {}, defaults)
         defaults.pop("outdir")
         params = {name: entry_params(name) for name in names}
-        if len(names) == 1:
+        if len(names) == 1 and "name" not in defaults:
             # None: a value the workflow passes; run by hand, the notebook reads it from the
             # config (deltamix.workflow_config, checked against entry_params below)
             passed = {k for k, v in defaults.items() if v is None and params[names[0]].get(k) is not None}
@@ -168,11 +171,13 @@ def test_notebook_defaults_equal_the_config_parameters():
                 {k: v for k, v in params[names[0]].items() if k not in passed}, \
                 f"{names[0]}: notebook defaults differ from the config"
             continue
-        assert defaults.get("figure") in names, f"{notebook}: `figure` default names none of {names}"
-        assert defaults == params[defaults["figure"]], f"{notebook}: defaults differ from the config"
+        default_entry = defaults.get("name") or defaults.get("figure")
+        assert default_entry in names, f"{notebook}: `name`/`figure` default names none of {names}"
+        assert defaults == params[default_entry], f"{notebook}: defaults differ from the config"
         for name in names:
             assert params[name].keys() == defaults.keys(), f"{name}: other parameters than {notebook}'s"
-            assert params[name]["figure"] == name, f"{name}: `figure` must name the entry"
+            assert (params[name].get("name") or params[name].get("figure")) == name, \
+                f"{name}: `name` (or, if null, `figure`) must name the entry"
 
 
 def test_a_notebook_run_by_hand_reads_the_parameters_the_workflow_passes_from_the_config():
