@@ -9,6 +9,7 @@ import csv
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from deltamix import Mixture
 from deltamix.dsmc.zero_flux import resolved_sign
@@ -81,3 +82,42 @@ def test_fig4_marginal_curve_rises_by_five_to_fifteen_percent_and_fig3_does_not_
         mix = Mixture(f * fig3_curve, 2.0, 0.5, a, 0.9, 0.5 * (a + 0.9), dim=2)
         assert np.all(np.sign(_indicator(mix, -np.inf)) == s), f
         assert np.all(np.sign(_indicator(mix, -np.inf, N_FIG)) == s), f
+
+
+def test_fig3_marginal_curve_is_where_the_only_source_of_D_p_vanishes_at_every_order():
+    """D_p*'s only source is Y_1 = 1 - rho1/(rho x1 gamma1) (docs/sonine_galerkin.md Eq. (S5)), so at
+    the mixture of Fig. 3's plane (alpha11 = 0.55) where x1 gamma1 = rho1/rho, D_p* vanishes at every
+    order: (a1), N = 1, 2, 4 (fast path), to 1e-12 of its size a few per cent away."""
+    from scipy.optimize import brentq
+    from deltamix.steady_state import solve_hss
+
+    def mix(m):
+        return Mixture(m, 2.0, 0.5, 0.55, 0.9, 0.725, dim=2)
+
+    def y1(m):
+        h = solve_hss(mix(m))
+        rho1 = 0.5 * m / (0.5 * m + 0.5)
+        return float(0.5 * h.gamma1 - rho1)
+
+    m0 = brentq(y1, 0.5, 1.5, xtol=1e-14)
+    scale = abs(float(coefficients(mix(1.05 * m0)).D_p))
+    for opts in ({}, dict(sonine_order=1), dict(sonine_order=2), dict(sonine_order=4, sonine_path="fast")):
+        assert abs(float(coefficients(mix(m0), **opts).D_p)) < 1e-12 * scale, opts
+
+
+@pytest.mark.slow
+def test_order_four_fig4_marginal_mass_ratio_is_the_converged_one_to_two_per_mille():
+    """~1 min: docs/derivations/marginal_curve_convergence.py's largest difference, Fig. 4 at alpha = 0.1
+    (g* = -2): the zero in m1/m2 of Lambda with the converged Galerkin (quadrature) lies within 0.2 % of
+    the order-4 zero (0.887), and both more than 8 % above the paper's (0.805)."""
+    from scipy.optimize import brentq
+
+    def lam(m, **opts):
+        return float(_indicator(Mixture(m, 2.0, 0.5, 0.1, 0.1, 0.1, dim=2), -2.0, **opts))
+
+    m4 = brentq(lambda m: lam(m, sonine_order=4), 0.7, 1.2, xtol=1e-8)
+    mp = brentq(lam, 0.7, 1.2, xtol=1e-8)
+    lo, hi = 0.998 * m4, 1.002 * m4
+    assert lam(lo, sonine_order="converged", path="quadrature") > 0 > lam(hi, sonine_order="converged",
+                                                                           path="quadrature")
+    assert m4 > 1.08 * mp
