@@ -23,3 +23,10 @@ def test_reported_claims_record_which_hold_and_show_a_verdict_table():
     md = bundle["text/markdown"]
     assert "1 of 2 claims hold" in md and "evaluated, not asserted" in md
     assert "| \\|B\\| grows | **does not hold** | B(0.5) > B(0.4) |" in md
+
+
+def test_a_reported_verdict_can_say_why_it_is_not_asserted():
+    c = Claims(enforce=False, context="Fig. 3, Sonine", mode="re-evaluated with the Sonine Galerkin, not asserted")
+    assert c.check("a claim", False, "why") is False
+    md = c.markdown()
+    assert "re-evaluated with the Sonine Galerkin, not asserted" in md and "this is not the paper's dimension" not in md

@@ -80,3 +80,17 @@ def test_each_figure_shows_its_caption_as_a_blockquote_and_its_claims_under_a_cl
     assert text.startswith("## Fig. ") and f"\n\n> *{MF.FIGURES[figure].caption}*\n\n" in text
     claims = str(MF.claims_text(figure))
     assert claims.splitlines()[0].startswith("## The paper's claims") and "Sec. IV" in claims
+
+
+def test_the_committed_sonine_grids_report_which_claims_survive_without_asserting():
+    """The corrected figures (figures/data/<figure>_sonine_grid.csv, d = 2, N = 4; docs/what_converges.md
+    Sec. 3): check_claims(theory=...) reports instead of asserting, names the theory, and on the committed
+    grids only Fig. figg0's "Lambda < 0 dominant at large diameter ratios" fails."""
+    failing = {}
+    for figure in ("fig_g0", "fig3", "fig4"):
+        xs, ys, ind, curves = _committed_grid(f"{figure}_sonine")
+        claims, _ = MF.check_claims(figure, xs, ys, ind, curves, dim=2, theory="Sonine order N = 4")
+        assert not claims.enforce and "Sonine order N = 4" in claims.context
+        assert "re-evaluated with Sonine order N = 4" in claims.markdown()
+        failing[figure] = [c.claim for c in claims.claims if not c.holds]
+    assert failing == {"fig_g0": ["$\\Lambda<0$ dominant at large diameter ratios"], "fig3": [], "fig4": []}
