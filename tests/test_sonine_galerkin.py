@@ -369,3 +369,18 @@ def test_marginal_curves_take_the_sonine_order():
     np.testing.assert_allclose(a.indicator, b.indicator, rtol=1e-11, atol=1e-14)
     with pytest.raises(ParameterError, match="either coefficients_fn or sonine_order"):
         marginal_curves(*args, refine=False, sonine_order=1, coefficients_fn=lambda m: coefficients(m))
+
+
+def test_fast_plan_refuses_degree_bounds_that_would_drop_a_non_zero_coefficient(monkeypatch):
+    """sonine.fast keeps only the coefficients its degree/parity bounds allow and checks, when the
+    plan is built, that everything it drops is rounding noise: a bound one degree too tight in phi
+    must be refused, not silently truncate the elements."""
+    from deltamix.sonine import fast
+    monkeypatch.setattr(fast, "_degree_bounds", lambda kind, N: ((lambda k: 2 * k + 1),
+                                                                  (lambda k, l, n: 2 * k + 2 * l - n)))
+    fast._plan.cache_clear()
+    try:
+        with pytest.raises(RuntimeError, match="the bounds are wrong"):
+            fast._plan("vector", 2, 1)
+    finally:
+        fast._plan.cache_clear()
