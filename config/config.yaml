@@ -32,6 +32,7 @@ targets:
   - fig_dsmc_finite_n
   - fig_dsmc_modes
   - fig_segregation_dsmc
+  - table_sonine_vs_dsmc
 
 # The dimension `snakemake` (rule all) builds: 2, the paper's (everything in this file is for
 # d = 2), or 3 (hard spheres): `snakemake --config dim=3` builds every entry that depends on d
@@ -351,6 +352,31 @@ figures:
       check_point: {mixture: g0_s2_m4, alpha: 0.5}
       results_dir: ../results/dsmc
       reference_dir: ../figures/data/dsmc
+
+  # The converged Sonine transport against the simulation (issue 17 item 4, docs/findings.md 30):
+  # every coefficient of table_dsmc_transport and table_dsmc_segregation against the paper's
+  # theory, the order-N Galerkin (N = 1..8) and its converged value, at the Maxwellian and the
+  # Sonine HSS (deltamix.dsmc.sonine_comparison). Reads the committed measurements (the outputs of
+  # fig_dsmc_modes and fig_segregation_dsmc); mode_systems = the modes campaign's mixtures.
+  table_sonine_vs_dsmc:
+    notebook: notebooks/table_sonine_vs_dsmc.ipynb
+    caption: The converged Sonine transport against the simulation (modes and segregation; each Sonine order, Maxwellian and Sonine HSS; the goal of issue 17)
+    category: simulation
+    dims: [2]   # the simulated references are d = 2 only
+    outputs: [table_sonine_vs_dsmc.md, table_sonine_vs_dsmc.tex, data/table_sonine_vs_dsmc.csv]
+    extra_inputs: [figures/data/fig_dsmc_modes.csv, figures/data/table_dsmc_segregation.csv,
+                   figures/data/fig_segregation_dsmc.csv]
+    params:
+      dim: 2
+      modes_csv: ../figures/data/fig_dsmc_modes.csv
+      segregation_csv: ../figures/data/table_dsmc_segregation.csv
+      strip_csv: ../figures/data/fig_segregation_dsmc.csv
+      exclusion: 2.0
+      mode_systems:
+        fig2: {x1: 0.5, diameter_ratio: 0.2, mass_ratio: 0.5}
+        mono: {x1: 0.5, diameter_ratio: 1.0, mass_ratio: 1.0}
+        disparate: {x1: 0.5, diameter_ratio: 3.0, mass_ratio: 10.0}
+      sonine_path: quadrature
 
 # ------------------------------------------------------------------------ simulation campaigns
 # deltamix.dsmc.campaigns: each campaign names its engine, its mixtures (as in the figures) and,

@@ -114,6 +114,12 @@ $defs:
       fixed: {$ref: "#/$defs/fixed"}
       alpha12_rule: {enum: [mean, null]}
       mixtures: {type: object, additionalProperties: {$ref: "#/$defs/mixture"}}
+      mode_systems:
+        description: mixtures without restitution (alpha from the measurement), e.g. the modes campaign's
+        type: object
+        additionalProperties: {$ref: "#/$defs/fixed"}
+      sonine_path: {enum: [quadrature, fast]}
+      exclusion: {description: mean free paths left out at each wall, type: number, minimum: 0}
 
   # A mixture swept in alpha (deltamix.segregation.mixture_grid's names)
   mixture:
