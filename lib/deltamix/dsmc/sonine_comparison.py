@@ -3,7 +3,7 @@
 Every coefficient measured by the DSMC of issues 9 (hydrodynamic modes: eta*, the diffusive
 mode's k^2 coefficient d2, c*, Gamma*, the heat mode's B and h2; D* = 2 d2 of the one-component
 gas) and 11 (zero-flux segregation: a = D_p*/D*, b = D_T*/D*, Lambda at g* = 0, -2 and
-lim Lambda/|g*|; the apparent a/(1 + b kappa) of the gravity-only strip points) against the
+lim Lambda/(-g*) for g* -> -inf; the apparent a/(1 + b kappa) of the gravity-only strip points) against the
 paper's theory, the order-N Sonine Galerkin (N = 1 .. ``N_MAX``, ``transport.coefficients(mix,
 sonine_order=N)``) and its converged value (``sonine.extrapolate`` on ``sonine.CONVERGED_ORDERS``,
 the same extrapolation as ``sonine_order="converged"``), each at the Maxwellian HSS (Eq. n1) and
@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import csv
 import dataclasses
-import math
 import re
 
 import numpy as np
@@ -45,7 +44,7 @@ HSS_KINDS = ("maxwellian", "sonine")
 THEORIES = ("paper",) + tuple(f"N={n}" for n in range(1, N_MAX + 1)) + ("converged",)
 MODE_QUANTITIES = ("eta*", "diffusion d2", "sound speed c*", "sound damping Gamma*", "heat mode B",
                    "heat mode h2", "D* (mono: 2 d2)")
-SEGREGATION_QUANTITIES = ("a", "b", "Lambda(0)", "Lambda(-2)", "Lambda/|g*| (inf)", "a_app")
+SEGREGATION_QUANTITIES = ("a", "b", "Lambda(0)", "Lambda(-2)", "Lambda/(-g*) at -inf", "a_app")
 #: the issue's goal: |DSMC - theory| <= max(2 SE, 2 % of the theory) for every coefficient;
 #: b within 10 % with the right sign; eta* within 1.5 %
 GOAL_TOLERANCE_SE = 2.0
@@ -190,7 +189,7 @@ _MODE_FITS = (("eta*", "transverse", "re", (2, 4), 0, -1.0),
 
 def mode_coefficients(meas, mix, theories):
     """{quantity: {"dsmc", "se", theory: value}} of one mode system: the coefficients of
-    ``table_dsmc_transport`` (eta* from s_perp = -a k^2 - b k^4 through Eq. 2.3.2, d2, c*,
+    ``table_dsmc_transport`` (eta* from s_perp = -a k^2 - b k^4 through Eq. 2.3.2; the diffusive d2, c*,
     Gamma*, B, h2; D* = 2 d2 when both species are equal) fitted to the measured modes ``meas``
     (an entry of ``read_mode_measurements``) and, with the same weights, to the eigenvalues of
     every theory in ``theories`` ({name: Coefficients of this one mixture}) at the same k."""
@@ -287,7 +286,7 @@ def comparison_rows(mode_meas, segregation_meas, strip_meas, mode_mixtures, dim=
                 quantities = {"a": ("a", lambda a, b: a), "b": ("b", lambda a, b: b),
                               "Lambda(0)": ("lambda_g0", lambda a, b: b / x1x2[i]),
                               "Lambda(-2)": ("lambda_gm2", lambda a, b: (b + 2 * a) / x1x2[i]),
-                              "Lambda/|g*| (inf)": ("lambda_over_g_inf", lambda a, b: a / x1x2[i])}
+                              "Lambda/(-g*) at -inf": ("lambda_over_g_inf", lambda a, b: a / x1x2[i])}
             else:
                 quantities = {"a_app": ("a_apparent", lambda a, b: a / (1 + b * kappa[i]))}
             for q, (col, f) in quantities.items():
