@@ -148,6 +148,13 @@ def test_goal_verdict_counts_tolerances_signs_and_bonferroni_significance():
     assert "not counted" not in str(v)
 
 
+def test_bad_hss_or_theory_names_the_parameter_and_the_allowed_values():
+    with pytest.raises(ValueError, match=r"hss must be one of \('maxwellian', 'sonine'\); got 'dsmc'"):
+        sc.theory_coefficients(_mode_mixture("mono", 0.5), "dsmc")
+    with pytest.raises(ValueError, match="theory must be one of"):
+        sc.goal_verdict([], theory="N=9")
+
+
 def test_float_reader_accepts_the_np_float64_repr_and_blank_cells():
     assert sc._float("np.float64(0.25)") == 0.25
     assert math.isnan(sc._float(" "))

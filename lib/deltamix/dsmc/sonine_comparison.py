@@ -80,7 +80,7 @@ def read_mode_measurements(path, series=("reference", "check halved", "check amp
             rec["rows"].append((_float(r["k"]), r["mode"], _float(r["re"]), _float(r["re_se"]),
                                 _float(r["im"]), _float(r["im_se"])))
     for rec in out.values():
-        ks = sorted({row[0] for row in rec.pop("rows_k", [])} | {row[0] for row in rec["rows"]})
+        ks = sorted({row[0] for row in rec["rows"]})
         rec["k"] = np.array(ks)
         for mode in ("heat", "diffusion", "sound", "transverse"):
             rows = sorted((row for row in rec["rows"] if row[1] == mode), key=lambda row: row[0])
@@ -154,6 +154,7 @@ def theory_coefficients(mix, hss, sonine_path="quadrature"):
     ``sonine_order`` is "converged"; its extrapolation errors are in ``.converged_error``
     (attribute of the returned dict, keyed like ``sonine.SONINE_KEYS``). sonine_path:
     "quadrature" or "fast" (``transport.coefficients``)."""
+    _check_hss(hss)
     out = {"paper": coefficients(mix, hss=hss)}
     for n in range(1, N_MAX + 1):
         out[f"N={n}"] = coefficients(mix, hss=hss, sonine_order=n, sonine_path=sonine_path)
@@ -166,6 +167,11 @@ def theory_coefficients(mix, hss, sonine_path="quadrature"):
     out = _Theories(out)
     out.converged_error = errs
     return out
+
+
+def _check_hss(hss):
+    if hss not in HSS_KINDS:
+        raise ValueError(f"hss must be one of {HSS_KINDS}; got {hss!r}")
 
 
 class _Theories(dict):
@@ -326,6 +332,9 @@ def goal_verdict(rows, hss="sonine", theory="converged", fwer=0.05):
     - for b: ``sign_resolved`` (|b_DSMC| > 3 SE), ``sign_agrees`` among them, ``within_10pct``;
       for eta*: ``within_1.5pct``.
     Returns {quantity: {...}} with the lists of failing points."""
+    _check_hss(hss)
+    if theory not in THEORIES:
+        raise ValueError(f"theory must be one of {THEORIES}; got {theory!r}")
     main = [r for r in rows if r["hss"] == hss and r["group"] in ("modes", "segregation", "segregation strip")]
     M = len(main)
     out = {}
