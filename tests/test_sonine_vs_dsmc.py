@@ -292,6 +292,18 @@ def test_finding_30_sonine_hss_misses_the_simulated_temperature_ratio_by_at_most
     assert 0.06 < mx.max() < 0.062 and np.all(son < mx)
 
 
+def test_finding_30_at_h_the_sonine_hss_removes_5_pct_of_the_b_gap_and_widens_the_a_gap():
+    rows = [r for r in _committed_rows() if r["group"] == "segregation" and r["system"].startswith("H")]
+    gap = {(r["quantity"], r["hss"]): r["dsmc"] - r["converged"] for r in rows}
+    bm, bs = gap["b", "maxwellian"], gap["b", "sonine"]
+    assert 0.03 < 1 - bs / bm < 0.07 and -0.095 < bm < -0.085
+    assert abs(gap["a", "sonine"]) > abs(gap["a", "maxwellian"])
+    # linear in the T1/T2 error (6.1 % -> 2.2 % -> 0): b still more than half off
+    b0 = bs + (bs - bm) * 2.2 / 3.9
+    dsmc = next(r["dsmc"] for r in rows if r["quantity"] == "b")
+    assert 0.5 < abs(b0) / (dsmc - b0) < 0.6            # theory at the simulated T1/T2 ~ dsmc - b0
+
+
 # ------------------------------------------------------------------------ the committed table
 @pytest.mark.slow
 def test_committed_table_is_what_the_library_builds():
