@@ -220,6 +220,7 @@ def fourth_moment_rates(mix, gamma1, gamma2, delta_star, a2_1, a2_2, truncation=
 # ------------------------------------------------------------------------------ float solver
 _ORDER = (("zeta", 1), ("zeta", 2), ("mu4", 1), ("mu4", 2))
 _CHUNK = 2048
+_START_TOL = 1e-8     # ln(T1/T2) of the Maxwellian start (Newton's quadratic convergence does the rest)
 
 
 def _stage(mix, u, truncation):
@@ -282,6 +283,231 @@ def _newton(m, u, D, a1, a2, truncation, tol, maxiter, h=1e-30):
     return conv
 
 
+# ------------------------------------------------------------------------------ fast linear path
+# The linear truncation's residuals and exact Jacobian in (u = ln(T1/T2), Delta*, a2_1, a2_2), in
+# real arithmetic: the same generated tables (_batch_tables), with the u-independent part (the
+# powers of p = mu_ji (1 + alpha_ij), q1^l, x_j s_ij and the constant prefactor) folded once per
+# mixture into polynomials in c = t_i/(t_i + t_j); the like pairs have c = 1/2 and are folded
+# completely. Per Newton iteration only c, rS = sqrt(t_i + t_j) and t_i change, with
+# d ln t_1/du = x2 gamma2, d ln t_2/du = -x1 gamma1 and dc_12/du = c_12 c_21.
+_KEYS_LINEAR = ("E_0", "Q_0", "E_i", "Q_i", "E_j", "Q_j")
+_EQ = {("zeta", 1): 0, ("zeta", 2): 1, ("mu4", 1): 2, ("mu4", 2): 3}
+
+
+@functools.lru_cache(maxsize=None)
+def _linear_layout(dim):
+    """The linear keys' stacked table (_batch_tables) arranged for species i: one row per slot
+    (key, l), weight i -> a2_i ("own"), j -> a2_j ("other"); rows sorted by their degree in c.
+    Returns a dict: CkT (M rows, K+1) with CkT[m rows + r, k] the coefficient of p^k c^m in row r;
+    Clike (rows, K+1) the like pair's coefficients of p^k at c = 1/2 (weights i and j both own);
+    l, n (q^l and rS^n in the row), const (the prefactors -2 and -d of Eqs. S8, S9 without cd), group (L, 6, rows): 0/1, row -> (its D* power l, (moment, weight 0/own/other)), cnt[m] =
+    rows of degree >= m."""
+    C, kk, mm, lv, nv, slots = _batch_tables(_KEYS_LINEAR, dim)
+    K, M = int(kk.max()) + 1, int(mm.max()) + 1
+    deg = np.array([mm[C[a] != 0].max() for a in range(len(slots))])
+    order = np.argsort(-deg, kind="stable")
+    Ck = np.zeros((len(slots), M, K))
+    for a in range(len(slots)):
+        for col in np.flatnonzero(C[a]):
+            Ck[a, mm[col], kk[col]] += C[a, col]
+    Ck, deg, lv, nv = Ck[order], deg[order], lv[order], nv[order]
+    slots = [slots[o] for o in order]
+    Clike = np.einsum("rmk,m->rk", Ck, 0.5 ** np.arange(M))
+    for a, (key, l) in enumerate(slots):        # like pair: weight j is the same species as i
+        if key.endswith("_j"):
+            Clike[slots.index((key[:-1] + "i", l))] += Clike[a]
+            Clike[a] = 0
+    mom = np.array([0 if key[0] == "E" else 1 for key, _ in slots])
+    w = np.array([{"0": 0, "i": 1, "j": 2}[key[2:]] for key, _ in slots])
+    group = np.zeros((lv.max() + 1, 6, len(slots)))     # (l, moment-weight group, row): 0/1
+    group[lv, mom * 3 + w, np.arange(len(slots))] = 1.0
+    cnt = np.array([int((deg >= m_).sum()) for m_ in range(M)])
+    n0 = np.where(mom == 0, 3, 5)
+    assert np.array_equal(nv + lv, n0), "homogeneity: rS^n D*^l with n + l = 3 (energy), 5 (4th moment)"
+    rows = len(slots)
+    return dict(CkT=np.ascontiguousarray(Ck.transpose(1, 0, 2)).reshape(M * rows, K), M=M, rows=rows,
+                Clike=Clike, l=lv, n=nv, group=group, cnt=cnt, L=int(lv.max()) + 1,
+                const=(-2.0, -float(dim)))
+
+
+class _LinearSystem:
+    """The four linear-truncation conditions (S8)-(S9) of a batch of mixtures (a FrozenMixture),
+    prepared once: the u-independent part of every pair integral (powers of p = mu_ji (1 + alpha_ij)
+    and q1 = 2 mu_ji, x_j s_ij, the constant prefactor) is folded into polynomials in c per mixture,
+    the like pairs (c = 1/2) completely. ``res_jac(u, D, a1, a2)`` gives the residuals (a list of 4 arrays, in
+    the order zeta_1*, zeta_2*, mu4_1*, mu4_2*) and the exact Jacobian in (u, D, a1, a2) (4 lists of
+    4 arrays: J[equation][variable])."""
+
+    def __init__(self, m, _parts=None):
+        if _parts is not None:
+            self.__dict__.update(_parts)
+            return
+        lay = self.lay = _linear_layout(int(m.dim))
+        self.m = m
+        pairs = species_pairs(m)
+        n = m.x1.size
+        M, rows, L = lay["M"], lay["rows"], lay["L"]
+        K = lay["CkT"].shape[1]
+        Gall = lay["group"].reshape(-1, rows)
+        self.A, self.Kl, self.f, self.q1 = {}, {}, {}, {}
+        for i in (1, 2):
+            for (a, b) in ((i, 3 - i), (i, i)):
+                xj, s, mu_ji, alpha, _, _ = pairs[(a, b)]
+                ppow = _powers(np.broadcast_to(mu_ji * (1 + np.asarray(alpha, float)), (n,)), K - 1)
+                self.f[(a, b)] = np.broadcast_to(xj * s * m.cd, (n,))
+                if a == b:           # c = 1/2, q1 = 1: grouped (L, 6, n) coefficients of y^l
+                    self.Kl[i] = (Gall @ (lay["Clike"] @ ppow)).reshape(L, 6, n)
+                else:                # (M, rows, n) coefficients of c^m; q1 = 2 mu_ji goes into y
+                    self.A[i] = (lay["CkT"] @ ppow).reshape(M, rows, n)
+                    self.q1[i] = np.broadcast_to(2 * np.asarray(mu_ji, float), (n,))
+
+    def take(self, idx):
+        """The system of the mixtures ``idx`` only (the still-active Newton points)."""
+        parts = dict(self.__dict__)
+        parts["m"] = self.m.take(idx)
+        parts["A"] = {i: a[:, :, idx] for i, a in self.A.items()}
+        parts["Kl"] = {i: k[..., idx] for i, k in self.Kl.items()}
+        parts["f"] = {p: v[idx] for p, v in self.f.items()}
+        parts["q1"] = {i: v[idx] for i, v in self.q1.items()}
+        return _LinearSystem(None, _parts=parts)
+
+    def res_jac(self, u, D, a1, a2):
+        m, lay = self.m, self.lay
+        cnt, L = lay["cnt"], lay["L"]
+        Gall = lay["group"].reshape(-1, lay["group"].shape[-1])
+        t = np.exp(u)
+        den = m.x1 * t + m.x2
+        g1, g2 = t / den, 1 / den
+        ti = {1: g1 / m.M1, 2: g2 / m.M2}                     # t_i = gamma_i/M_i
+        dlt = {1: m.x2 * g2, 2: -m.x1 * g1}                  # d ln t_i/du
+        S = ti[1] + ti[2]
+        c12 = ti[1] / S
+        cc = {1: c12, 2: 1 - c12}                            # c of the cross pair (i, j)
+        dc12 = c12 * cc[2]
+        dc = {1: dc12, 2: -dc12}
+        dlnS = c12 * dlt[1] + cc[2] * dlt[2]
+        rS = np.sqrt(S)
+        n = u.size
+
+        def dpoly(Vl, y, deriv=True):
+            """sum_l Vl[l] y^l (Vl: (L, 6, n)) and its y-derivative, by Horner: every row is
+            r^n D*^l = r^n0 y^l with y = D*/r, n0 = n + l (3: energy, 5: fourth moment)"""
+            P = Vl[-1]
+            dP = np.zeros_like(P) if deriv else None
+            for l in range(L - 2, -1, -1):
+                if deriv:
+                    dP = dP * y + P
+                P = P * y + Vl[l]
+            return P, dP
+
+        a = {1: a1, 2: a2}
+        out_R, out_J = [None] * 4, [None] * 4
+        for i in (1, 2):
+            A, c = self.A[i], cc[i]
+            P = A[-1].copy()
+            dP = np.zeros_like(P)
+            for md in range(A.shape[0] - 2, -1, -1):        # Horner in c, only the rows of degree > md
+                r = cnt[md + 1]
+                dP[:r] *= c
+                dP[:r] += P[:r]
+                P[:r] *= c
+                P += A[md]
+            yc = self.q1[i] * D / rS                         # q/rS, q = q1 Delta*
+            raw, rawD = dpoly((Gall @ P).reshape(L, 6, n), yc)
+            rawU, _ = dpoly((Gall @ dP).reshape(L, 6, n), yc, deriv=False)
+            rl = np.sqrt(2 * ti[i])                          # rS of the like pair
+            yl = D / rl
+            rawl, rawlD = dpoly(self.Kl[i], yl)
+            tinv = 1 / ti[i]
+            own, oth = a[i], a[3 - i]
+            rS2, rl2 = S, 2 * ti[i]
+            c0, c1 = lay["const"]
+            sc3 = (c0 * tinv * rS2 * rS) * self.f[(i, 3 - i)]   # const x_j s_ij cd t_i^-1 r^3
+            sl3 = (c0 * tinv * rl2 * rl) * self.f[(i, i)]
+            f5 = c1 / c0 * tinv                                  # t_i^-2 r^5, const -d
+            for k, (n0, sc, sl) in enumerate(((3, sc3, sl3), (5, sc3 * rS2 * f5, sl3 * rl2 * f5))):
+                b = 3 * k
+                Rg = sc * raw[b:b + 3] + sl * rawl[b:b + 3]
+                RD = (sc * self.q1[i] / rS) * rawD[b:b + 3] + (sl / rl) * rawlD[b:b + 3]
+                # d/du: c (cross pair), rS and rl (n/2 d ln S with n = n0 - l), t_i^-e (e = k + 1)
+                Ru = sc * (dc[i] * rawU[b:b + 3] + dlnS * (0.5 * n0 * raw[b:b + 3] - 0.5 * yc * rawD[b:b + 3])) \
+                    + sl * dlt[i] * (0.5 * n0 * rawl[b:b + 3] - 0.5 * yl * rawlD[b:b + 3]) \
+                    - (k + 1) * dlt[i] * Rg
+                eq = 2 * k + (i - 1)                         # zeta_1, zeta_2, mu4_1, mu4_2
+                out_R[eq] = Rg[0] + own * Rg[1] + oth * Rg[2]
+                ja = {i: Rg[1], 3 - i: Rg[2]}
+                out_J[eq] = (Ru[0] + own * Ru[1] + oth * Ru[2], RD[0] + own * RD[1] + oth * RD[2], ja[1], ja[2])
+        return out_R, out_J
+
+def _solve4(J, R):
+    """Newton steps -J^-1 R of a batch of 4x4 systems, J[equation][variable] and R[equation] arrays
+    (n,), variables (u, D, a1, a2), equations (zeta_1, zeta_2, mu4_1, mu4_2); returns (n, 4). Block
+    elimination in closed form: the fourth-moment rows' a2 block (2x2, the relaxation of the
+    cumulants) is eliminated, leaving a 2x2 Schur complement in (u, D*); explicit 2x2 inverses.
+    NaN or inf where a block is singular."""
+    def inv2(a, b, c, d):                    # [[a, b], [c, d]]^-1
+        det = a * d - b * c
+        return d / det, -b / det, -c / det, a / det
+
+    with np.errstate(all="ignore"):
+        q11, q12, q21, q22 = inv2(J[2][2], J[2][3], J[3][2], J[3][3])     # Qa^-1
+        Wu1 = q11 * J[2][0] + q12 * J[3][0]                                # Qa^-1 Qy, Qa^-1 Rq
+        Wu2 = q21 * J[2][0] + q22 * J[3][0]
+        WD1 = q11 * J[2][1] + q12 * J[3][1]
+        WD2 = q21 * J[2][1] + q22 * J[3][1]
+        r1 = q11 * R[2] + q12 * R[3]
+        r2 = q21 * R[2] + q22 * R[3]
+        # Schur complement Zy - Za Qa^-1 Qy and right-hand side -Rz + Za Qa^-1 Rq
+        s11 = J[0][0] - J[0][2] * Wu1 - J[0][3] * Wu2
+        s12 = J[0][1] - J[0][2] * WD1 - J[0][3] * WD2
+        s21 = J[1][0] - J[1][2] * Wu1 - J[1][3] * Wu2
+        s22 = J[1][1] - J[1][2] * WD1 - J[1][3] * WD2
+        b1 = -R[0] + J[0][2] * r1 + J[0][3] * r2
+        b2 = -R[1] + J[1][2] * r1 + J[1][3] * r2
+        i11, i12, i21, i22 = inv2(s11, s12, s21, s22)
+        du = i11 * b1 + i12 * b2
+        dD = i21 * b1 + i22 * b2
+        da1 = -(r1 + Wu1 * du + WD1 * dD)
+        da2 = -(r2 + Wu2 * du + WD2 * dD)
+    return np.stack([du, dD, da1, da2], axis=-1)
+
+
+def _newton_linear(system, u, D, a1, a2, tol, maxiter):
+    """Newton's method on the linear-truncation conditions with the exact real Jacobian of
+    ``_LinearSystem``; updates u, D, a1, a2 in place, returns the converged mask. A point stops
+    when its step s_k (max over the four unknowns) is below tol^0.6 (as ``_newton``: the error left
+    is O(s_k^2)), or when the error after it, estimated from the quadratic convergence as
+    s_k^3/s_(k-1)^2 (e_(k+1) = K e_k^2 with K = s_k/s_(k-1)^2), is below tol/100; both relative
+    to 1 + |u| + |Delta*|."""
+    n = u.size
+    active = np.arange(n)
+    conv = np.zeros(n, bool)
+    prev = np.full(n, np.nan)                # no estimate before the second step
+    sysa = system
+    for _ in range(maxiter):
+        if active.size == 0:
+            break
+        ua, Da, a1a, a2a = u[active], D[active], a1[active], a2[active]
+        R, Jac = sysa.res_jac(ua, Da, a1a, a2a)
+        step = _solve4(Jac, R)
+        u[active] = ua + step[:, 0]
+        D[active] = Da + step[:, 1]
+        a1[active] = a1a + step[:, 2]
+        a2[active] = a2a + step[:, 3]
+        sk = np.max(np.abs(step), axis=1)
+        scale = 1 + np.abs(u[active]) + np.abs(D[active])
+        with np.errstate(all="ignore"):
+            predicted = sk**3 / prev[active] ** 2
+        small = (sk <= tol**0.6 * scale) | ((predicted <= 0.01 * tol * scale) & (sk <= 1e-3 * scale))
+        bad = ~np.isfinite(step).all(axis=1)
+        conv[active[small]] = True
+        prev[active] = sk
+        keep = ~small & ~bad
+        if not keep.all():
+            sysa = sysa.take(np.flatnonzero(keep))
+        active = active[keep]
+    return conv
+
 def _flatten(mix):
     from .maxwellian import FrozenMixture
     m = Mixture(*(np.atleast_1d(getattr(mix, f)).ravel() for f in
@@ -305,7 +531,7 @@ def solve_hss_sonine(mix, errors="raise", truncation="linear", tol=1e-14, maxite
     shape = mix.shape
     m = _flatten(mix)
     n = m.x1.size
-    mx = solve_hss_maxwellian(mix, errors=errors)
+    mx = solve_hss_maxwellian(mix, errors=errors, tol=_START_TOL)   # a start: Newton refines it
     g1 = np.atleast_1d(mx.gamma1).ravel().astype(float)
     g2 = np.atleast_1d(mx.gamma2).ravel().astype(float)
     D = np.atleast_1d(mx.delta_star).ravel().astype(float).copy()
@@ -322,7 +548,7 @@ def solve_hss_sonine(mix, errors="raise", truncation="linear", tol=1e-14, maxite
             mt = m.take(idx)
             ut, Dt = u[idx].copy(), D[idx].copy()
             a1t, a2t = np.zeros(idx.size), np.zeros(idx.size)
-            ok = _newton(mt, ut, Dt, a1t, a2t, "linear", tol, maxiter)
+            ok = _newton_linear(_LinearSystem(mt), ut, Dt, a1t, a2t, tol, maxiter)
             if truncation == "quadratic":
                 ok &= _newton(mt, ut, Dt, a1t, a2t, "quadratic", tol, maxiter)
             ok &= np.isfinite(ut) & np.isfinite(Dt) & (Dt >= 0)
