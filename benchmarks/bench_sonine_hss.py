@@ -3,7 +3,10 @@ Maxwellian chain, on the same random mixtures, in the same run.
 
 Prints mixtures per second (median over repeats) for (a) solve_hss(hss="maxwellian"),
 (b) solve_hss(hss="sonine") (linear truncation), (c) coefficients() (the whole Maxwellian chain),
-and the ratios (b)/(a), (b)/(c). Single core (OMP/OpenBLAS threads = 1).
+and the ratios (b)/(a), (b)/(c). Single core (OMP/OpenBLAS threads = 1; run it under
+``taskset -c 0``). Rates from the process's CPU time (time.process_time), which a machine shared
+with other jobs disturbs far less than wall time; the ratios are the measurement that counts.
+Issue 16's target: (b) >= 1e5 mixtures/s.
 Run: .venv/bin/python benchmarks/bench_sonine_hss.py [--n 100000] [--repeats 3]
 """
 import argparse
@@ -27,16 +30,16 @@ from deltamix.transport import coefficients           # noqa: E402
 def rate(fn, mix, repeats):
     ts = []
     for _ in range(repeats):
-        t = time.perf_counter()
+        t = time.process_time()
         fn(mix)
-        ts.append(time.perf_counter() - t)
+        ts.append(time.process_time() - t)
     return mix.x1.size / statistics.median(ts)
 
 
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--n", type=int, default=100_000)
-    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--repeats", type=int, default=5)
     a = ap.parse_args()
     mix = random_mixtures(a.n)
     s = solve_hss(mix, hss="sonine", errors="mask")

@@ -182,3 +182,33 @@ def test_coefficients_at_the_sonine_hss_use_its_temperature_ratio_and_delta_star
     assert c.T1_over_T2 == s.T1_over_T2 and c.Delta_star == s.delta_star
     assert c == coefficients(mix, hss=s)
     assert m == coefficients(mix, hss="maxwellian") and m.T1_over_T2 != c.T1_over_T2
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_fast_linear_residuals_and_jacobian_agree_with_the_generic_moment_evaluation(dim):
+    """The solver's real-arithmetic system (_LinearSystem: pair integrals folded per mixture, the
+    ln(T1/T2) derivative by the chain rule) against sonine_residuals (the per-key polynomial
+    evaluation of moment_coefficients) and its central differences, at random states."""
+    rng = np.random.default_rng(5)
+    n = 40
+    mix = Mixture(10 ** rng.uniform(-1, 1, n), 10 ** rng.uniform(-1, 1, n), rng.uniform(0.05, 0.95, n),
+                  rng.uniform(0.2, 1, n), rng.uniform(0.2, 1, n), rng.uniform(0.2, 1, n), dim=dim)
+    u, D = rng.uniform(-1, 1, n), rng.uniform(0, 1, n)
+    a1, a2 = rng.uniform(-0.2, 0.2, n), rng.uniform(-0.2, 0.2, n)
+
+    def ref(u_, D_, a1_, a2_):
+        g1, g2 = sonine.gammas_from_ratio(mix, np.exp(u_))
+        return np.array(sonine.sonine_residuals(mix, g1, g2, D_, a1_, a2_))
+
+    R, J = sonine._LinearSystem(sonine._flatten(mix)).res_jac(u, D, a1, a2)
+    R0 = ref(u, D, a1, a2)
+    scale = np.abs(R0).max(axis=0)
+    np.testing.assert_allclose(np.array(R), R0, rtol=0, atol=1e-13 * scale.max())
+    x = [u, D, a1, a2]
+    h = 1e-6
+    for v in range(4):
+        xp = [xi + h * (k == v) for k, xi in enumerate(x)]
+        xm = [xi - h * (k == v) for k, xi in enumerate(x)]
+        fd = (ref(*xp) - ref(*xm)) / (2 * h)
+        for e in range(4):
+            np.testing.assert_allclose(J[e][v], fd[e], rtol=0, atol=1e-7 * scale.max())

@@ -220,7 +220,8 @@ def fourth_moment_rates(mix, gamma1, gamma2, delta_star, a2_1, a2_2, truncation=
 # ------------------------------------------------------------------------------ float solver
 _ORDER = (("zeta", 1), ("zeta", 2), ("mu4", 1), ("mu4", 2))
 _CHUNK = 2048
-_START_TOL = 1e-8     # ln(T1/T2) of the Maxwellian start (Newton's quadratic convergence does the rest)
+_START_TOL = 1e-2     # bracket width in ln(T1/T2) of the Maxwellian start: the Sonine shift (~5e-2) is larger, and
+                     # Newton needs as many steps as from the converged Maxwellian HSS (3.2 on average)
 
 
 def _stage(mix, u, truncation):
@@ -441,10 +442,10 @@ class _LinearSystem:
 
 def _solve4(J, R):
     """Newton steps -J^-1 R of a batch of 4x4 systems, J[equation][variable] and R[equation] arrays
-    (n,), variables (u, D, a1, a2), equations (zeta_1, zeta_2, mu4_1, mu4_2); returns (n, 4). Block
+    (n,), variables (u, D, a1, a2), equations (zeta_1, zeta_2, mu4_1, mu4_2). Block
     elimination in closed form: the fourth-moment rows' a2 block (2x2, the relaxation of the
     cumulants) is eliminated, leaving a 2x2 Schur complement in (u, D*); explicit 2x2 inverses.
-    NaN or inf where a block is singular."""
+    Returns the four step arrays (du, dD, da1, da2); NaN or inf where a block is singular."""
     def inv2(a, b, c, d):                    # [[a, b], [c, d]]^-1
         det = a * d - b * c
         return d / det, -b / det, -c / det, a / det
@@ -469,7 +470,7 @@ def _solve4(J, R):
         dD = i21 * b1 + i22 * b2
         da1 = -(r1 + Wu1 * du + WD1 * dD)
         da2 = -(r2 + Wu2 * du + WD2 * dD)
-    return np.stack([du, dD, da1, da2], axis=-1)
+    return du, dD, da1, da2
 
 
 def _newton_linear(system, u, D, a1, a2, tol, maxiter):
@@ -484,22 +485,25 @@ def _newton_linear(system, u, D, a1, a2, tol, maxiter):
     conv = np.zeros(n, bool)
     prev = np.full(n, np.nan)                # no estimate before the second step
     sysa = system
+    xs = (u, D, a1, a2)
     for _ in range(maxiter):
         if active.size == 0:
             break
-        ua, Da, a1a, a2a = u[active], D[active], a1[active], a2[active]
-        R, Jac = sysa.res_jac(ua, Da, a1a, a2a)
+        full = active.size == n
+        xa = [x.copy() if full else x[active] for x in xs]
+        R, Jac = sysa.res_jac(*xa)
         step = _solve4(Jac, R)
-        u[active] = ua + step[:, 0]
-        D[active] = Da + step[:, 1]
-        a1[active] = a1a + step[:, 2]
-        a2[active] = a2a + step[:, 3]
-        sk = np.max(np.abs(step), axis=1)
+        for x, x0, dx in zip(xs, xa, step):
+            if full:
+                x += dx
+            else:
+                x[active] = x0 + dx
+        sk = np.maximum.reduce([np.abs(dx) for dx in step])
         scale = 1 + np.abs(u[active]) + np.abs(D[active])
         with np.errstate(all="ignore"):
             predicted = sk**3 / prev[active] ** 2
         small = (sk <= tol**0.6 * scale) | ((predicted <= 0.01 * tol * scale) & (sk <= 1e-3 * scale))
-        bad = ~np.isfinite(step).all(axis=1)
+        bad = ~np.isfinite(sk)
         conv[active[small]] = True
         prev[active] = sk
         keep = ~small & ~bad
@@ -519,10 +523,12 @@ def solve_hss_sonine(mix, errors="raise", truncation="linear", tol=1e-14, maxite
     """Sonine-corrected HSS (docs/sonine_hss.md Sec. 4), float path, vectorised.
 
     Solves zeta_1* = zeta_2* = mu4_1* = mu4_2* = 0 (Eqs. S8-S9) for (ln(T1/T2), Delta*, a2_1, a2_2)
-    by Newton's method (analytic derivatives in Delta* and the a2's, complex-step derivative in
-    ln(T1/T2)), started at the Maxwellian HSS with the a2's of the linearised fourth-moment
-    equations there; truncation="quadratic" is started at the linear solution (the physical root:
-    the one continuously connected to the Maxwellian HSS, a2 -> 0 in the elastic limit).
+    by Newton's method started at the Maxwellian HSS (bracketed to 1e-2 in ln(T1/T2)) with
+    a2 = 0, so that the first step is the linearised one. Linear truncation: exact real Jacobian
+    (the pair integrals' u-independent parts folded once per mixture, the ln(T1/T2) derivative by
+    the chain rule) and a closed-form block solve of the 4x4 systems; truncation="quadratic" is
+    then started at the linear solution (complex-step derivative in ln(T1/T2)). The root found is
+    the physical one: continuously connected to the Maxwellian HSS, a2 -> 0 in the elastic limit.
     errors: "raise" -> HSSNotFound naming the failed mixtures; "mask" -> NaN there.
     """
     check_truncation(truncation)
