@@ -553,3 +553,52 @@ def test_ci_sized_gravity_column_agrees_with_the_committed_reference_of_the_same
             ref.stderrs["segregation"], ref.dof)
     assert fam.verdict().passed, fam.text()
     assert mine.a / mine.a_se > 5
+
+
+def test_theory_ratios_at_the_sonine_hss_are_the_float_chain_there_and_not_the_maxwellian_ones():
+    """``theory_ratios_sonine_hss`` (mpmath, 30 digits) equals D_p*/D*, D_T*/D* of the float
+    ``transport.coefficients(hss="sonine")`` and the float Sonine HSS; at point H of the
+    segregation table (sigma1/sigma2 = 1.5, m1/m2 = 8, alpha = 0.5) the two HSS differ by 3 % in
+    T1/T2, so the Sonine a and b must differ from the Maxwellian ones far beyond that agreement."""
+    from deltamix.steady_state import solve_hss
+    from deltamix.transport import coefficients
+    mix = Mixture.common(8.0, 1.5, 0.5, 0.5)
+    son = Z.theory_ratios_sonine_hss(mix)
+    c = coefficients(mix, hss="sonine")
+    s = solve_hss(mix, hss="sonine")
+    assert son["a"] == pytest.approx(float(c.D_p / c.D), rel=1e-10)
+    assert son["b"] == pytest.approx(float(c.D_T / c.D), rel=1e-9)
+    for k, v in (("T1_over_T2", s.T1_over_T2), ("delta_star", s.delta_star), ("a2_1", s.a2_1), ("a2_2", s.a2_2)):
+        assert son[k] == pytest.approx(float(v), rel=1e-11), k
+    th = Z.theory_ratios(mix)
+    assert abs(son["T1_over_T2"] / th["T1_over_T2"] - 1) > 0.01
+    assert abs(son["a"] / th["a"] - 1) > 1e-3 and abs(son["b"] / th["b"] - 1) > 1e-3
+
+
+def test_committed_segregation_table_has_the_sonine_hss_theory_beside_the_maxwellian_one():
+    """figures/data/table_dsmc_segregation.csv: at every point (main exclusion) the columns
+    theory_sonine_hss_a, _b equal the float chain at the Sonine HSS of that mixture (an independent
+    path: float Newton solver and float coefficients) and differ from the Maxwellian-HSS columns
+    theory_a by more than 0.1 % at the eight points where the two HSS differ by more than 0.5 % in
+    T1/T2 (the Sonine column is not the Maxwellian one)."""
+    import csv
+    from pathlib import Path
+    from deltamix.transport import coefficients
+    path = Path(__file__).resolve().parents[1] / "figures" / "data" / "table_dsmc_segregation.csv"
+    rows = [r for r in csv.DictReader(path.open()) if r["theory_sonine_hss_a"] and float(r["exclusion"]) == 2.0]
+    assert len(rows) == 10
+    fields = ("mass_ratio", "diameter_ratio", "x1", "alpha11", "alpha22", "alpha12")
+    mixes = Mixture(*(np.array([float(r[f]) for r in rows]) for f in fields))
+    c = coefficients(mixes, hss="sonine")
+    a_f, b_f = np.asarray(c.D_p / c.D), np.asarray(c.D_T / c.D)
+    a_s = np.array([float(r["theory_sonine_hss_a"]) for r in rows])
+    b_s = np.array([float(r["theory_sonine_hss_b"]) for r in rows])
+    np.testing.assert_allclose(a_s, a_f, rtol=1e-9)
+    np.testing.assert_allclose(b_s, b_f, rtol=1e-8)
+    tm = np.array([float(r["theory_T1_over_T2"]) for r in rows])
+    ts = np.array([float(r["theory_sonine_hss_T1_over_T2"]) for r in rows])
+    np.testing.assert_allclose(ts, np.asarray(c.T1_over_T2), rtol=1e-11)
+    differ = np.abs(ts / tm - 1) > 0.005
+    assert differ.sum() == 8
+    a_m = np.array([float(r["theory_a"]) for r in rows])
+    assert np.all(np.abs(a_s / a_m - 1)[differ] > 1e-3)

@@ -264,3 +264,27 @@ def test_jackknife_errors_of_the_modes_match_the_seed_to_seed_spread():
     v = st.judge(ps, labels=list(est))
     print("seed-to-seed / jackknife ratios:", {q: round(r, 3) for q, r in ratios.items()})
     assert v.passed, (v.text(), ratios)
+
+
+def test_theory_modes_at_the_sonine_hss_use_its_state_and_differ_from_the_maxwellian_modes():
+    """``modes.theory_modes``: hss="maxwellian" is ``stability.modes_for_mixture`` bit for bit;
+    hss="sonine" equals the modes of the float coefficients at the float Sonine HSS (the mp state
+    rounded to floats agrees with it to >= 12 digits) and, for the Fig. 2 mixture, where T1/T2
+    moves by about 1 %, its heat-mode and sound-damping rates differ from the Maxwellian ones by
+    far more than that agreement."""
+    from deltamix import stability
+    from deltamix.transport import coefficients
+    dm = modes
+    mix = Mixture(0.5, 0.2, 0.5, 0.5, 0.5, 0.5)
+    k = np.array([0.1, 0.3, 0.6])
+    mx = stability.modes_for_mixture(mix, k, variant="derived", heat_flux="paper")
+    assert np.array_equal(dm.theory_modes(mix, k).longitudinal, mx.longitudinal)
+    for hf in ("paper", "sonine"):
+        got = dm.theory_modes(mix, k, heat_flux=hf, hss="sonine")
+        ref = stability.modes_for_mixture(mix, k, variant="derived",
+                                          coeffs=coefficients(mix, hss="sonine", heat_flux=hf))
+        np.testing.assert_allclose(got.longitudinal, ref.longitudinal, rtol=1e-10, atol=1e-13)
+        np.testing.assert_allclose(got.transverse, ref.transverse, rtol=1e-10)
+    son = dm.theory_modes(mix, k, hss="sonine")
+    assert np.all(np.abs(son.longitudinal[:, 0].real / mx.longitudinal[:, 0].real - 1) > 1e-3)
+    assert np.all(np.abs(son.longitudinal[:, 2].real / mx.longitudinal[:, 2].real - 1) > 1e-3)

@@ -23,6 +23,7 @@ jackknife fit's modes are matched to the full fit's.
 """
 from __future__ import annotations
 
+import functools
 import itertools
 import math
 from dataclasses import dataclass
@@ -31,7 +32,8 @@ import numba as nb
 import numpy as np
 from scipy import linalg, optimize
 
-__all__ = ["fit_response", "fit_decay", "ModeMeasurement", "measure_modes", "match_modes"]
+__all__ = ["fit_response", "fit_decay", "ModeMeasurement", "measure_modes", "match_modes", "theory_modes",
+           "sonine_hss_state"]
 
 
 def match_modes(ev, reference):
@@ -302,3 +304,37 @@ def measure_modes(result, t0=None, reference=None, T=None, alternatives=()):
                            transverse=full_tra / nu_H, transverse_se=tse / nu_H, dof=nrep - 1,
                            nu_H=nu_H, t0=t0e * nu_H,
                            t_end=np.array([t[i] for i in last]) * nu_H)
+
+
+_MIX_FIELDS = ("mass_ratio", "diameter_ratio", "x1", "alpha11", "alpha22", "alpha12")
+
+
+@functools.lru_cache(maxsize=64)
+def _sonine_state(params, dim, dps):
+    from ..parameters import Mixture
+    from ..steady_state import SteadyState, solve_hss
+    s = solve_hss(Mixture(*params, dim=dim), precision="mp", dps=dps, hss="sonine")
+    return SteadyState(delta_star=float(s.delta_star), gamma1=float(s.gamma1), gamma2=float(s.gamma2),
+                       a2_1=float(s.a2_1), a2_2=float(s.a2_2), hss="sonine")
+
+
+def sonine_hss_state(mix, dps=30):
+    """The Sonine-corrected HSS (docs/sonine_hss.md) of a single mixture, solved by the mp path at
+    ``dps`` digits and rounded to floats: a state that does not depend on the CPU's last bits."""
+    return _sonine_state(tuple(float(getattr(mix, f)) for f in _MIX_FIELDS), int(mix.dim), int(dps))
+
+
+def theory_modes(mix, k, variant="derived", heat_flux="paper", hss="maxwellian", dps=30):
+    """The linear theory's modes at wave numbers ``k`` (``stability.modes_for_mixture``) with the
+    transport coefficients at the HSS ``hss``: "maxwellian" (Eq. n1, as the paper) or "sonine"
+    (``sonine_hss_state``; a stated approximation, ``transport.coefficients``: the Appendix-A
+    coefficients with the Maxwellian trial functions at the Sonine T1/T2 and Delta*, without the a2
+    corrections of the first-order collision frequencies). variant, heat_flux: as
+    ``modes_for_mixture``."""
+    from .. import stability
+    from ..steady_state import check_hss
+    from ..transport import coefficients
+    if check_hss(hss) == "maxwellian":
+        return stability.modes_for_mixture(mix, k, variant=variant, heat_flux=heat_flux)
+    co = coefficients(mix, hss=sonine_hss_state(mix, dps), heat_flux=heat_flux)
+    return stability.modes_for_mixture(mix, k, variant=variant, coeffs=co)

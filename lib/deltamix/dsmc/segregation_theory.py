@@ -1,10 +1,11 @@
 """The theory's zero-flux ratios a = D_p*/D*, b = D_T*/D* for comparison with the DSMC columns
-(mpmath; part of ``deltamix.dsmc.zero_flux``): at the theory's HSS (``theory_ratios``) and at
-another homogeneous state such as the simulated one (``theory_ratios_at_state``).
+(mpmath; part of ``deltamix.dsmc.zero_flux``): at the theory's HSS (``theory_ratios``), at
+another homogeneous state such as the simulated one (``theory_ratios_at_state``) and at the
+Sonine-corrected HSS of docs/sonine_hss.md (``theory_ratios_sonine_hss``).
 """
 from __future__ import annotations
 
-__all__ = ["theory_ratios", "theory_ratios_at_state"]
+__all__ = ["theory_ratios", "theory_ratios_at_state", "theory_ratios_sonine_hss"]
 
 
 def theory_ratios(mix, dps=30):
@@ -53,3 +54,21 @@ def theory_ratios_at_state(mix, gamma1, delta_star, dps=30):
         DT = diffusion.D_T(m, Ds, ns.dgamma1_ddelta, ns.dzeta0_ddelta, Dp, nuD)
         D = diffusion.D(m, g1, ns.dgamma1_dx1, ns.dzeta0_dx1, Dp, DT, nuD)
         return {"a": float(Dp / D), "b": float(DT / D)}
+
+
+def theory_ratios_sonine_hss(mix, dps=30):
+    """a = D_p*/D*, b = D_T*/D* of Eqs. (a1)-(a4) at the Sonine-corrected HSS (docs/sonine_hss.md,
+    ``solve_hss(hss="sonine", precision="mp")``), with T1/T2, Delta*, a2_1, a2_2 of that HSS. A stated
+    approximation (docs/sonine_hss.md Sec. 7): the Appendix-A expressions with the Maxwellian trial
+    functions evaluated at the Sonine T1/T2 and Delta*, the normal-solution slopes those of the
+    Maxwellian cooling rates at that state; no a2 corrections of the first-order collision
+    frequencies. mpmath at ``dps`` digits, returned as floats."""
+    import mpmath
+    from ..transport import coefficients
+    with mpmath.workdps(dps):
+        m = mix.to_mp() if not mix.is_mp else mix
+        c = coefficients(m, precision="mp", dps=dps, hss="sonine")
+        from ..steady_state import solve_hss
+        s = solve_hss(m, precision="mp", dps=dps, hss="sonine")
+        return {"a": float(c.D_p / c.D), "b": float(c.D_T / c.D), "T1_over_T2": float(c.T1_over_T2),
+                "delta_star": float(c.Delta_star), "a2_1": float(s.a2_1), "a2_2": float(s.a2_2)}

@@ -41,15 +41,15 @@ from .column_fields import (ColumnProfiles, bin_fields, bulk_window, det_ln, knu
                             mean_free_paths)
 from .jackknife import jackknife, jackknife_covariance, line_fit
 from .point_names import pair_runs, run_tag
-from .segregation_rows import GSTARS, THEORY_FIELDS, gravity_point, segregation_point
-from .segregation_theory import theory_ratios, theory_ratios_at_state
+from .segregation_rows import GSTARS, SONINE_FIELDS, THEORY_FIELDS, gravity_point, segregation_point
+from .segregation_theory import theory_ratios, theory_ratios_at_state, theory_ratios_sonine_hss
 from .zero_flux_fits import (PRESSURES, ZeroFluxFit, resolved_sign, segregation_halves,
                              temperature_composition_slope, thermal_diffusion_factor_direct,
                              thermal_diffusion_factor_from_ratios, zero_flux_fit)
 
 __all__ = ["ColumnProfiles", "bin_fields", "mean_free_paths", "bulk_window", "knudsen_numbers",
            "zero_flux_fit", "ZeroFluxFit", "PRESSURES", "jackknife", "jackknife_covariance",
-           "line_fit", "theory_ratios", "theory_ratios_at_state",
+           "line_fit", "theory_ratios", "theory_ratios_at_state", "theory_ratios_sonine_hss",
            "thermal_diffusion_factor_from_ratios", "thermal_diffusion_factor_direct",
            "temperature_composition_slope", "segregation_halves", "segregation_point", "GSTARS",
-           "THEORY_FIELDS", "run_tag", "pair_runs", "gravity_point", "resolved_sign", "det_ln"]
+           "THEORY_FIELDS", "SONINE_FIELDS", "run_tag", "pair_runs", "gravity_point", "resolved_sign", "det_ln"]
