@@ -212,3 +212,41 @@ def test_fast_linear_residuals_and_jacobian_agree_with_the_generic_moment_evalua
         fd = (ref(*xp) - ref(*xm)) / (2 * h)
         for e in range(4):
             np.testing.assert_allclose(J[e][v], fd[e], rtol=0, atol=1e-7 * scale.max())
+
+
+def test_transport_at_the_sonine_hss_against_the_simulation_findings_29():
+    """docs/findings.md entry 29, on the committed tables (figures/data/table_dsmc_segregation.csv,
+    table_dsmc_transport.csv): at the ten segregation points the Sonine HSS is closer to the
+    simulated HSS (T1/T2 and Delta*) at every point; a = D_p*/D* moves towards the DSMC (chi^2 over
+    the ten points 328 -> 229) while b = D_T*/D* stays where it was (every |change| < 1.1 SE, every
+    point still > 8 SE off); in the modes table the sound damping with the first-Sonine heat flux
+    moves towards the DSMC in all three systems and the heat mode's B away from it for the Fig. 2
+    mixture and the monodisperse gas."""
+    import csv
+    from pathlib import Path
+    data = Path(__file__).resolve().parents[1] / "figures" / "data"
+    seg = [r for r in csv.DictReader((data / "table_dsmc_segregation.csv").open())
+           if r["theory_sonine_hss_a"] and float(r["exclusion"]) == 2.0]
+    assert len(seg) == 10
+    # the transport table's older columns are written as "np.float64(x)" (repr of numpy scalars)
+    f = lambda r, k: float(r[k].removeprefix("np.float64(").removesuffix(")"))
+    chi2 = {}
+    for r in seg:
+        for q, dsmc in (("T1_over_T2", "hss_T1_over_T2"), ("delta_star", "hss_delta_star")):
+            assert abs(f(r, f"theory_sonine_hss_{q}") / f(r, dsmc) - 1) < abs(f(r, f"theory_{q}") / f(r, dsmc) - 1), (r["mixture"], q)
+        for q in ("a", "b"):
+            zm = (f(r, q) - f(r, f"theory_{q}")) / f(r, q + "_se")
+            zs = (f(r, q) - f(r, f"theory_sonine_hss_{q}")) / f(r, q + "_se")
+            chi2.setdefault(q, [0.0, 0.0])
+            chi2[q][0] += zm**2
+            chi2[q][1] += zs**2
+            if q == "b":
+                assert abs(zs - zm) < 1.1 and abs(zs) > 8, (r["mixture"], zm, zs)
+    assert chi2["a"][0] == pytest.approx(327.7, abs=0.1) and chi2["a"][1] == pytest.approx(228.7, abs=0.1)
+    tr = {(r["system"], r["coefficient"]): r for r in csv.DictReader((data / "table_dsmc_transport.csv").open())}
+    for system in ("fig2", "mono", "disparate"):
+        r = tr[(system, "sound damping Gamma*")]
+        assert abs(f(r, "derived_sonine_sonine_hss_dev_se")) < abs(f(r, "derived_sonine_dev_se")), system
+    for system in ("fig2", "mono"):
+        r = tr[(system, "heat mode B")]
+        assert abs(f(r, "derived_a6_sonine_hss_dev_se")) > abs(f(r, "derived_a6_dev_se")) + 0.8, system
