@@ -250,3 +250,23 @@ def test_transport_at_the_sonine_hss_against_the_simulation_findings_29():
     for system in ("fig2", "mono"):
         r = tr[(system, "heat mode B")]
         assert abs(f(r, "derived_a6_sonine_hss_dev_se")) > abs(f(r, "derived_a6_dev_se")) + 0.8, system
+
+
+def test_sixth_cumulant_measurement_reproduces_the_engine_and_a3_is_large_findings_30():
+    """docs/derivations/sonine_hss_a3.py (docs/findings.md entry 30) runs the engine's kernel
+    with the engine's set-up: on a small run its T1/T2 and a2's are the engine's (same random
+    stream, same estimators), and the lighter species' sixth cumulant a3_2 is about -0.10, far
+    from 0 (a few SE of 0.002 here), as in the N = 10^4 measurement (-0.0988(1))."""
+    from deltamix.dsmc import homogeneous as H
+    from deltamix.dsmc import simulate_hss
+    a3 = load_derivation("sonine_hss_a3")
+    kw = dict(dim=2, n_particles=2000, n_collisions_per_particle=50, n_replicas=2, seed=880016)
+    p, _ = H.canonical(4.0, 2.0, 0.5, 0.5, 0.5, 0.5, **kw)
+    s = H._setup(p)
+    reps = [a3.replica(p, s, c) for c in np.random.SeedSequence(p["seed"]).spawn(p["n_replicas"])]
+    eng = simulate_hss(4.0, 2.0, 0.5, 0.5, 0.5, 0.5, **kw)
+    for q in ("T1_over_T2", "a2_1", "a2_2"):
+        assert np.mean([r[q] for r in reps]) == pytest.approx(eng.means[q], rel=1e-12), q
+    a3_2 = np.mean([r["a3_2"] for r in reps])
+    assert -0.13 < a3_2 < -0.07
+    assert np.mean([r["a3_1"] for r in reps]) < 0
