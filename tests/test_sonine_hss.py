@@ -270,3 +270,43 @@ def test_sixth_cumulant_measurement_reproduces_the_engine_and_a3_is_large_findin
     a3_2 = np.mean([r["a3_2"] for r in reps])
     assert -0.13 < a3_2 < -0.07
     assert np.mean([r["a3_1"] for r in reps]) < 0
+
+
+_SONINE_BITS = """
+import hashlib, numpy as np
+from deltamix import Mixture
+from deltamix.steady_state import solve_hss
+al = np.linspace(0.25, 0.99, 40)
+out = []
+for dim in (2, 3):
+    for mu, r, x1 in ((4.0, 2.0, 0.5), (0.5, 0.2, 0.5), (1.0, 1.0, 0.2), (8.0, 1.5, 0.5)):
+        m = Mixture(np.full_like(al, mu), np.full_like(al, r), np.full_like(al, x1), al, al, al, dim=dim)
+        s = solve_hss(m, hss="sonine")
+        out += [s.T1_over_T2, s.delta_star, s.a2_1, s.a2_2]
+print(hashlib.sha256(np.concatenate(out).tobytes()).hexdigest())
+"""
+
+
+def test_float_sonine_hss_has_the_same_bits_under_another_machines_settings():
+    """The float Sonine HSS (the figure and table data of fig_dsmc_hss, table_dsmc) uses no BLAS
+    and no reductions: under another machine's numpy dispatch, libm and OpenBLAS kernels
+    (tests/machines.py) it has the same bits as here, on 320 states in d = 2 and 3."""
+    import os
+    import subprocess
+    import sys
+    from pathlib import Path
+    import machines
+    repo = Path(__file__).resolve().parents[1]
+
+    def bits(extra):
+        env = machines.clean_env(extra)
+        env["PYTHONPATH"] = os.pathsep.join([str(repo / "lib"), env.get("PYTHONPATH", "")])
+        res = subprocess.run([sys.executable, "-c", _SONINE_BITS], capture_output=True, text=True, env=env,
+                             timeout=600, cwd=repo)
+        assert res.returncode == 0, res.stderr[-3000:]
+        return res.stdout.strip().splitlines()[-1]
+
+    other = machines.other_machine_env()
+    if not other:
+        pytest.skip("NOT INFORMATIVE HERE: this CPU has no setting to switch off")
+    assert bits(other) == bits({})

@@ -301,8 +301,10 @@ def _linear_layout(dim):
     (key, l), weight i -> a2_i ("own"), j -> a2_j ("other"); rows sorted by their degree in c.
     Returns a dict: CkT (M rows, K+1) with CkT[m rows + r, k] the coefficient of p^k c^m in row r;
     Clike (rows, K+1) the like pair's coefficients of p^k at c = 1/2 (weights i and j both own);
-    l, n (q^l and rS^n in the row), const (the prefactors -2 and -d of Eqs. S8, S9 without cd), group (L, 6, rows): 0/1, row -> (its D* power l, (moment, weight 0/own/other)), cnt[m] =
-    rows of degree >= m."""
+    l, n (q^l and rS^n in the row), const (the prefactors -2 and -d of Eqs. S8, S9 without cd),
+    slot: row -> l * 6 + group, its D* power and (moment, weight 0/own/other) (one to one),
+    cnt[m] = rows of degree >= m. No BLAS and no reductions on the float path (element-wise
+    operations in a fixed order), so that its bits do not depend on the BLAS kernels."""
     C, kk, mm, lv, nv, slots = _batch_tables(_KEYS_LINEAR, dim)
     K, M = int(kk.max()) + 1, int(mm.max()) + 1
     deg = np.array([mm[C[a] != 0].max() for a in range(len(slots))])
@@ -313,22 +315,31 @@ def _linear_layout(dim):
             Ck[a, mm[col], kk[col]] += C[a, col]
     Ck, deg, lv, nv = Ck[order], deg[order], lv[order], nv[order]
     slots = [slots[o] for o in order]
-    Clike = np.einsum("rmk,m->rk", Ck, 0.5 ** np.arange(M))
+    Clike = np.zeros(Ck[:, 0].shape)                     # the like pair's c = 1/2 (exact powers)
+    for m_ in range(M):
+        Clike += Ck[:, m_] * 0.5**m_
     for a, (key, l) in enumerate(slots):        # like pair: weight j is the same species as i
         if key.endswith("_j"):
             Clike[slots.index((key[:-1] + "i", l))] += Clike[a]
             Clike[a] = 0
     mom = np.array([0 if key[0] == "E" else 1 for key, _ in slots])
     w = np.array([{"0": 0, "i": 1, "j": 2}[key[2:]] for key, _ in slots])
-    group = np.zeros((lv.max() + 1, 6, len(slots)))     # (l, moment-weight group, row): 0/1
-    group[lv, mom * 3 + w, np.arange(len(slots))] = 1.0
+    slot = lv * 6 + mom * 3 + w                          # row -> (l, moment-weight group), one to one
+    assert len(set(slot.tolist())) == len(slots)
     cnt = np.array([int((deg >= m_).sum()) for m_ in range(M)])
     n0 = np.where(mom == 0, 3, 5)
     assert np.array_equal(nv + lv, n0), "homogeneity: rS^n D*^l with n + l = 3 (energy), 5 (4th moment)"
     rows = len(slots)
     return dict(CkT=np.ascontiguousarray(Ck.transpose(1, 0, 2)).reshape(M * rows, K), M=M, rows=rows,
-                Clike=Clike, l=lv, n=nv, group=group, cnt=cnt, L=int(lv.max()) + 1,
+                Clike=Clike, l=lv, n=nv, slot=slot, cnt=cnt, L=int(lv.max()) + 1,
                 const=(-2.0, -float(dim)))
+
+
+def _scatter(rows, slot, L):
+    """(L, 6, n) array with row r of ``rows`` at position slot[r] (one to one) and zeros elsewhere."""
+    out = np.zeros((L * 6, rows.shape[-1]))
+    out[slot] = rows
+    return out.reshape(L, 6, -1)
 
 
 class _LinearSystem:
@@ -349,17 +360,26 @@ class _LinearSystem:
         n = m.x1.size
         M, rows, L = lay["M"], lay["rows"], lay["L"]
         K = lay["CkT"].shape[1]
-        Gall = lay["group"].reshape(-1, rows)
         self.A, self.Kl, self.f, self.q1 = {}, {}, {}, {}
+
+        def poly_p(C, ppow):
+            """sum_k C[:, k] p^k over the nonzero C[:, k] only, element-wise, k ascending"""
+            out = np.zeros((C.shape[0], n))
+            for k in range(K):
+                nz = np.flatnonzero(C[:, k])
+                if nz.size:
+                    out[nz] += C[nz, k:k + 1] * ppow[k]
+            return out
+
         for i in (1, 2):
             for (a, b) in ((i, 3 - i), (i, i)):
                 xj, s, mu_ji, alpha, _, _ = pairs[(a, b)]
                 ppow = _powers(np.broadcast_to(mu_ji * (1 + np.asarray(alpha, float)), (n,)), K - 1)
                 self.f[(a, b)] = np.broadcast_to(xj * s * m.cd, (n,))
                 if a == b:           # c = 1/2, q1 = 1: grouped (L, 6, n) coefficients of y^l
-                    self.Kl[i] = (Gall @ (lay["Clike"] @ ppow)).reshape(L, 6, n)
+                    self.Kl[i] = _scatter(poly_p(lay["Clike"], ppow), lay["slot"], L)
                 else:                # (M, rows, n) coefficients of c^m; q1 = 2 mu_ji goes into y
-                    self.A[i] = (lay["CkT"] @ ppow).reshape(M, rows, n)
+                    self.A[i] = poly_p(lay["CkT"], ppow).reshape(M, rows, n)
                     self.q1[i] = np.broadcast_to(2 * np.asarray(mu_ji, float), (n,))
 
     def take(self, idx):
@@ -375,7 +395,6 @@ class _LinearSystem:
     def res_jac(self, u, D, a1, a2):
         m, lay = self.m, self.lay
         cnt, L = lay["cnt"], lay["L"]
-        Gall = lay["group"].reshape(-1, lay["group"].shape[-1])
         t = np.exp(u)
         den = m.x1 * t + m.x2
         g1, g2 = t / den, 1 / den
@@ -414,8 +433,8 @@ class _LinearSystem:
                 P[:r] *= c
                 P += A[md]
             yc = self.q1[i] * D / rS                         # q/rS, q = q1 Delta*
-            raw, rawD = dpoly((Gall @ P).reshape(L, 6, n), yc)
-            rawU, _ = dpoly((Gall @ dP).reshape(L, 6, n), yc, deriv=False)
+            raw, rawD = dpoly(_scatter(P, lay["slot"], L), yc)
+            rawU, _ = dpoly(_scatter(dP, lay["slot"], L), yc, deriv=False)
             rl = np.sqrt(2 * ti[i])                          # rS of the like pair
             yl = D / rl
             rawl, rawlD = dpoly(self.Kl[i], yl)
@@ -543,6 +562,9 @@ def solve_hss_sonine(mix, errors="raise", truncation="linear", tol=1e-14, maxite
     D = np.atleast_1d(mx.delta_star).ravel().astype(float).copy()
     good = np.isfinite(g1) & np.isfinite(D)
     u = np.where(good, np.log(np.where(good, g1 / g2, 1.0)), 0.0)
+    # the start rounded to 8 decimals: the Maxwellian solver's libm calls (exp, expm1, log) may
+    # differ in the last bits between machines, and Newton's last step would carry that over
+    u, D = np.round(u, 8), np.round(D, 8)
     a1 = np.zeros(n)
     a2 = np.zeros(n)
     elastic = (m.alpha11 == 1) & (m.alpha22 == 1) & (m.alpha12 == 1)
