@@ -182,3 +182,131 @@ def test_coefficients_at_the_sonine_hss_use_its_temperature_ratio_and_delta_star
     assert c.T1_over_T2 == s.T1_over_T2 and c.Delta_star == s.delta_star
     assert c == coefficients(mix, hss=s)
     assert m == coefficients(mix, hss="maxwellian") and m.T1_over_T2 != c.T1_over_T2
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_fast_linear_residuals_and_jacobian_agree_with_the_generic_moment_evaluation(dim):
+    """The solver's real-arithmetic system (_LinearSystem: pair integrals folded per mixture, the
+    ln(T1/T2) derivative by the chain rule) against sonine_residuals (the per-key polynomial
+    evaluation of moment_coefficients) and its central differences, at random states."""
+    rng = np.random.default_rng(5)
+    n = 40
+    mix = Mixture(10 ** rng.uniform(-1, 1, n), 10 ** rng.uniform(-1, 1, n), rng.uniform(0.05, 0.95, n),
+                  rng.uniform(0.2, 1, n), rng.uniform(0.2, 1, n), rng.uniform(0.2, 1, n), dim=dim)
+    u, D = rng.uniform(-1, 1, n), rng.uniform(0, 1, n)
+    a1, a2 = rng.uniform(-0.2, 0.2, n), rng.uniform(-0.2, 0.2, n)
+
+    def ref(u_, D_, a1_, a2_):
+        g1, g2 = sonine.gammas_from_ratio(mix, np.exp(u_))
+        return np.array(sonine.sonine_residuals(mix, g1, g2, D_, a1_, a2_))
+
+    R, J = sonine._LinearSystem(sonine._flatten(mix)).res_jac(u, D, a1, a2)
+    R0 = ref(u, D, a1, a2)
+    scale = np.abs(R0).max(axis=0)
+    np.testing.assert_allclose(np.array(R), R0, rtol=0, atol=1e-13 * scale.max())
+    x = [u, D, a1, a2]
+    h = 1e-6
+    for v in range(4):
+        xp = [xi + h * (k == v) for k, xi in enumerate(x)]
+        xm = [xi - h * (k == v) for k, xi in enumerate(x)]
+        fd = (ref(*xp) - ref(*xm)) / (2 * h)
+        for e in range(4):
+            np.testing.assert_allclose(J[e][v], fd[e], rtol=0, atol=1e-7 * scale.max())
+
+
+def test_transport_at_the_sonine_hss_against_the_simulation_findings_29():
+    """docs/findings.md entry 29, on the committed tables (figures/data/table_dsmc_segregation.csv,
+    table_dsmc_transport.csv): at the ten segregation points the Sonine HSS is closer to the
+    simulated HSS (T1/T2 and Delta*) at every point; a = D_p*/D* moves towards the DSMC (chi^2 over
+    the ten points 328 -> 229) while b = D_T*/D* stays where it was (every |change| < 1.1 SE, every
+    point still > 8 SE off); in the modes table the sound damping with the first-Sonine heat flux
+    moves towards the DSMC in all three systems and the heat mode's B away from it for the Fig. 2
+    mixture and the monodisperse gas."""
+    import csv
+    from pathlib import Path
+    data = Path(__file__).resolve().parents[1] / "figures" / "data"
+    seg = [r for r in csv.DictReader((data / "table_dsmc_segregation.csv").open())
+           if r["theory_sonine_hss_a"] and float(r["exclusion"]) == 2.0]
+    assert len(seg) == 10
+    # the transport table's older columns are written as "np.float64(x)" (repr of numpy scalars)
+    f = lambda r, k: float(r[k].removeprefix("np.float64(").removesuffix(")"))
+    chi2 = {}
+    for r in seg:
+        for q, dsmc in (("T1_over_T2", "hss_T1_over_T2"), ("delta_star", "hss_delta_star")):
+            assert abs(f(r, f"theory_sonine_hss_{q}") / f(r, dsmc) - 1) < abs(f(r, f"theory_{q}") / f(r, dsmc) - 1), (r["mixture"], q)
+        for q in ("a", "b"):
+            zm = (f(r, q) - f(r, f"theory_{q}")) / f(r, q + "_se")
+            zs = (f(r, q) - f(r, f"theory_sonine_hss_{q}")) / f(r, q + "_se")
+            chi2.setdefault(q, [0.0, 0.0])
+            chi2[q][0] += zm**2
+            chi2[q][1] += zs**2
+            if q == "b":
+                assert abs(zs - zm) < 1.1 and abs(zs) > 8, (r["mixture"], zm, zs)
+    assert chi2["a"][0] == pytest.approx(327.7, abs=0.1) and chi2["a"][1] == pytest.approx(228.7, abs=0.1)
+    tr = {(r["system"], r["coefficient"]): r for r in csv.DictReader((data / "table_dsmc_transport.csv").open())}
+    for system in ("fig2", "mono", "disparate"):
+        r = tr[(system, "sound damping Gamma*")]
+        assert abs(f(r, "derived_sonine_sonine_hss_dev_se")) < abs(f(r, "derived_sonine_dev_se")), system
+    for system in ("fig2", "mono"):
+        r = tr[(system, "heat mode B")]
+        assert abs(f(r, "derived_a6_sonine_hss_dev_se")) > abs(f(r, "derived_a6_dev_se")) + 0.8, system
+
+
+def test_sixth_cumulant_measurement_reproduces_the_engine_and_a3_is_large_findings_32():
+    """docs/derivations/sonine_hss_a3.py (docs/findings.md entry 32) runs the engine's kernel
+    with the engine's set-up: on a small run its T1/T2 and a2's are the engine's (same random
+    stream, same estimators), and the lighter species' sixth cumulant a3_2 is about -0.10, far
+    from 0 (a few SE of 0.002 here), as in the N = 10^4 measurement (-0.0988(1))."""
+    from deltamix.dsmc import homogeneous as H
+    from deltamix.dsmc import simulate_hss
+    a3 = load_derivation("sonine_hss_a3")
+    kw = dict(dim=2, n_particles=2000, n_collisions_per_particle=50, n_replicas=2, seed=880016)
+    p, _ = H.canonical(4.0, 2.0, 0.5, 0.5, 0.5, 0.5, **kw)
+    s = H._setup(p)
+    reps = [a3.replica(p, s, c) for c in np.random.SeedSequence(p["seed"]).spawn(p["n_replicas"])]
+    eng = simulate_hss(4.0, 2.0, 0.5, 0.5, 0.5, 0.5, **kw)
+    for q in ("T1_over_T2", "a2_1", "a2_2"):
+        assert np.mean([r[q] for r in reps]) == pytest.approx(eng.means[q], rel=1e-12), q
+    a3_2 = np.mean([r["a3_2"] for r in reps])
+    assert -0.13 < a3_2 < -0.07
+    assert np.mean([r["a3_1"] for r in reps]) < 0
+
+
+_SONINE_BITS = """
+import hashlib, numpy as np
+from deltamix import Mixture
+from deltamix.steady_state import solve_hss
+al = np.linspace(0.25, 0.99, 40)
+out = []
+for dim in (2, 3):
+    for mu, r, x1 in ((4.0, 2.0, 0.5), (0.5, 0.2, 0.5), (1.0, 1.0, 0.2), (8.0, 1.5, 0.5)):
+        m = Mixture(np.full_like(al, mu), np.full_like(al, r), np.full_like(al, x1), al, al, al, dim=dim)
+        s = solve_hss(m, hss="sonine")
+        out += [s.T1_over_T2, s.delta_star, s.a2_1, s.a2_2]
+print(hashlib.sha256(np.concatenate(out).tobytes()).hexdigest())
+"""
+
+
+def test_float_sonine_hss_has_the_same_bits_under_another_machines_settings():
+    """The float Sonine HSS (the figure and table data of fig_dsmc_hss, table_dsmc) uses no BLAS
+    and no reductions: under another machine's numpy dispatch, libm and OpenBLAS kernels
+    (tests/machines.py) it has the same bits as here, on 320 states in d = 2 and 3."""
+    import os
+    import subprocess
+    import sys
+    from pathlib import Path
+    import machines
+    repo = Path(__file__).resolve().parents[1]
+
+    def bits(extra):
+        env = machines.clean_env(extra)
+        env["PYTHONPATH"] = os.pathsep.join([str(repo / "lib"), env.get("PYTHONPATH", "")])
+        res = subprocess.run([sys.executable, "-c", _SONINE_BITS], capture_output=True, text=True, env=env,
+                             timeout=600, cwd=repo)
+        assert res.returncode == 0, res.stderr[-3000:]
+        return res.stdout.strip().splitlines()[-1]
+
+    other = machines.other_machine_env()
+    if not other:
+        pytest.skip("NOT INFORMATIVE HERE: this CPU has no setting to switch off")
+    assert bits(other) == bits({})
