@@ -349,6 +349,109 @@ def _eigvals(k, M0, M1, M2):
     return np.linalg.eigvals(Mk)
 
 
+def _quartic_roots(a, b, c, d):
+    """The four roots of z^4 + a z^3 + b z^2 + c z + d (complex arrays, vectorised): Ferrari's
+    method (depressed quartic, resolvent cubic by Cardano, two quadratics), then one Newton step
+    per root, taken only where it is short against the distance to the other roots (so that two
+    roots of a cluster cannot be pulled onto one). Returns shape (..., 4). A screen only: its
+    accuracy is checked by the caller (_max_real_eigenvalue)."""
+    P = b - 3.0 * a ** 2 / 8.0
+    Q = c - a * b / 2.0 + a ** 3 / 8.0
+    R = d - a * c / 4.0 + a ** 2 * b / 16.0 - 3.0 * a ** 4 / 256.0
+    # resolvent m^3 + P m^2 + (P^2/4 - R) m - Q^2/8 = 0; m = t - P/3, t^3 + p t + q = 0
+    p = -P ** 2 / 12.0 - R
+    q = -P ** 3 / 108.0 + P * R / 3.0 - Q ** 2 / 8.0
+    disc = np.sqrt(q ** 2 / 4.0 + p ** 3 / 27.0)
+    u3 = np.where(np.abs(-q / 2.0 + disc) >= np.abs(-q / 2.0 - disc), -q / 2.0 + disc, -q / 2.0 - disc)
+    u = u3 ** (1.0 / 3.0)
+    best = np.zeros_like(u)
+    for j in range(3):
+        uj = u * np.exp(2j * np.pi * j / 3.0)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            mj = np.where(uj != 0, uj - p / (3.0 * uj), 0.0) - P / 3.0
+        best = np.where(np.abs(mj) > np.abs(best), mj, best)
+    m = best
+    s = np.sqrt(2.0 * m)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        h = np.where(s != 0, Q / (2.0 * s), 0.0)
+    # y^2 - s y + (P/2 + m + h) = 0 and y^2 + s y + (P/2 + m - h) = 0; where s = 0 (Q = 0) the
+    # quartic is biquadratic: y^2 = (-P +- sqrt(P^2 - 4R))/2
+    r1 = np.sqrt(s ** 2 - 4.0 * (P / 2.0 + m + h))
+    r2 = np.sqrt(s ** 2 - 4.0 * (P / 2.0 + m - h))
+    y = np.stack([(s + r1) / 2.0, (s - r1) / 2.0, (-s + r2) / 2.0, (-s - r2) / 2.0], axis=-1)
+    w = np.sqrt(P ** 2 - 4.0 * R)
+    yb = np.sqrt(np.stack([(-P + w) / 2.0, (-P + w) / 2.0, (-P - w) / 2.0, (-P - w) / 2.0], axis=-1))
+    yb = yb * np.array([1.0, -1.0, 1.0, -1.0])
+    y = np.where((s == 0)[..., None], yb, y)
+    z = y - a[..., None] / 4.0
+    coef = [np.ones_like(a)[..., None], a[..., None], b[..., None], c[..., None], d[..., None]]
+    val = coef[0]
+    der = np.zeros_like(z)
+    for cc in coef[1:]:
+        der = der * z + val
+        val = val * z + cc
+    with np.errstate(divide="ignore", invalid="ignore"):
+        step = np.where(der != 0, val / der, 0.0)
+    gap = np.abs(z[..., :, None] - z[..., None, :]) + np.diag(np.full(4, np.inf))
+    ok = np.isfinite(step) & (np.abs(step) < 0.1 * np.min(gap, axis=-1))
+    return np.where(ok, z - step, z)
+
+
+def _max_real_eigenvalue(k, M0, M1, M2, tol):
+    """max_n Re s_n(k) of M(k) = M0 + i k M1 + k^2 M2 (shape (..., nk)), the same floats as
+    ``_eigvals(k, M0, M1, M2).real.max(axis=-1)`` wherever growth_scan reads them: at the k of
+    the largest value over the grid and wherever the value is near ``tol``.
+
+    A 4 x 4 LAPACK eigenvalue call costs ~20 us, and the stability scan needs 10^6 of them.
+    Here every M(k) is screened with the roots of its characteristic polynomial (vectorised,
+    _quartic_roots), good to ~1e-8 |M| even at exceptional points (square-root splitting), and
+    LAPACK (the same call on the same matrix, so the same bits) is run only where the screen
+    cannot decide: within 2 m of the mixture's largest screened value or within m of tol, with
+    the margin m = 1e-5 (1 + 4 max|M_ij|); and wherever the screen fails its own checks (the
+    roots' elementary symmetric functions against the coefficients, agreement with LAPACK at the
+    points computed by both). Outside those points the value returned is the screen's, which
+    is below the maximum by more than m and on the same side of tol as LAPACK's. If a check
+    fails anywhere, or a matrix is not finite, every point is computed with LAPACK."""
+    k = np.asarray(k, dtype=float)
+    M0, M1, M2 = np.broadcast_arrays(M0, M1, M2)
+    bshape = M0.shape[:-2]
+    f0, f1, f2 = (m.reshape((-1, 4, 4)) for m in (M0, M1, M2))
+    Mk = (f0[..., None, :, :] + 1j * k[:, None, None] * f1[..., None, :, :]
+          + (k ** 2)[:, None, None] * f2[..., None, :, :])                    # (n, nk, 4, 4)
+    if not np.all(np.isfinite(Mk)):
+        return np.linalg.eigvals(Mk).real.max(axis=-1).reshape(bshape + k.shape)
+    # characteristic polynomial z^4 - e1 z^3 + e2 z^2 - e3 z + e4 (Newton's identities)
+    Mk2 = Mk @ Mk
+    t1 = np.trace(Mk, axis1=-2, axis2=-1)
+    t2 = np.trace(Mk2, axis1=-2, axis2=-1)
+    t3 = np.einsum("...ij,...ji->...", Mk2, Mk)
+    t4 = np.einsum("...ij,...ji->...", Mk2, Mk2)
+    e1 = t1
+    e2 = (e1 * t1 - t2) / 2.0
+    e3 = (e2 * t1 - e1 * t2 + t3) / 3.0
+    e4 = (e3 * t1 - e2 * t2 + e1 * t3 - t4) / 4.0
+    z = _quartic_roots(-e1, e2, -e3, e4)
+    scale = 1.0 + 4.0 * np.max(np.abs(Mk), axis=(-2, -1))                        # >= 1 + |M|_2
+    # the roots reproduce the coefficients (a failed Ferrari branch does not)
+    z0, z1, z2, z3 = np.moveaxis(z, -1, 0)
+    sym = [z0 + z1 + z2 + z3,
+           z0 * z1 + z0 * z2 + z0 * z3 + z1 * z2 + z1 * z3 + z2 * z3,
+           z0 * z1 * z2 + z0 * z1 * z3 + z0 * z2 * z3 + z1 * z2 * z3,
+           z0 * z1 * z2 * z3]
+    bad = ~np.all(np.isfinite(z), axis=-1)
+    for j, (sj, ej) in enumerate(zip(sym, (e1, e2, e3, e4))):
+        bad |= ~(np.abs(sj - ej) <= 1e-9 * scale ** (j + 1))
+    screen = z.real.max(axis=-1)
+    margin = 1e-5 * scale
+    top = np.max(np.where(bad, -np.inf, screen), axis=-1)
+    need = bad | (screen >= top[:, None] - 2.0 * margin) | (np.abs(screen - tol) <= margin)
+    exact = np.linalg.eigvals(Mk[need]).real.max(axis=-1)
+    if np.any(~(np.abs(exact - screen[need]) <= 0.1 * margin[need]) & ~bad[need]):
+        return np.linalg.eigvals(Mk).real.max(axis=-1).reshape(bshape + k.shape)
+    screen[need] = exact
+    return screen.reshape(bshape + k.shape)
+
+
 def longitudinal_modes(k, M0, M1, M2, sort=True, refine=2):
     """Eigenvalues s_n(k) of M = M0 + i k M1 + k^2 M2, Eqs. (2.10.0)-(2.11).
 
@@ -555,7 +658,7 @@ def growth_scan(mix, k, variant="derived", heat_flux="paper", coeffs=None, tol=1
         raise ValueError(f"k must be a 1-d array of wave numbers > 0 (got shape {k.shape}, min {k.min()!r})")
     co = coeffs if coeffs is not None else coefficients(mix, heat_flux=heat_flux, errors="mask",
                                                         sonine_order=sonine_order)
-    re = _eigvals(k, *_matrices_of(mix, co, variant)).real.max(axis=-1)      # (..., nk)
+    re = _max_real_eigenvalue(k, *_matrices_of(mix, co, variant), tol=tol)    # (..., nk)
     with np.errstate(invalid="ignore"):
         grow = re > tol
     first = np.where(grow.any(axis=-1), k[np.argmax(grow, axis=-1)], np.nan)
