@@ -354,3 +354,42 @@ def test_viscosity_from_the_transverse_coefficient_inverts_eq_2_3_2():
         viscosity_from_transverse_coefficient(1.0, 1.0, 0.2)
     with pytest.raises(ValueError, match="c_perp"):
         viscosity_from_transverse_coefficient(1.0, 0.5, np.nan)
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_growth_scan_screen_gives_the_lapack_floats_of_the_brute_force_scan(dim):
+    """growth_scan screens M(k) with characteristic-polynomial roots and calls LAPACK only where
+    the screen cannot decide; its results must be the very floats of LAPACK on every point."""
+    from deltamix.segregation import mixture_grid
+    from deltamix.transport import coefficients
+    rng = np.random.default_rng(15 + dim)
+    n = 150
+    mix = mixture_grid(dict(mass_ratio=10 ** rng.uniform(-1, 1, n), diameter_ratio=10 ** rng.uniform(-0.7, 0.7, n),
+                            x1=rng.uniform(0.05, 0.95, n), alpha=rng.uniform(0.05, 1.0, n)), dim=dim)
+    k = np.linspace(0.05, 5.0, 60)
+    for hf in ("paper", "sonine"):
+        co = coefficients(mix, heat_flux=hf, errors="mask")
+        for variant in ("derived", "printed"):
+            Ms = st._matrices_of(mix, co, variant)
+            brute = st._eigvals(k, *Ms).real.max(axis=-1)
+            # tol at a brute-force value: the threshold decision is a tie there
+            for tol in (1e-12, float(np.sort(brute.ravel())[-n])):
+                r = st.growth_scan(mix, k, variant=variant, coeffs=co, tol=tol)
+                assert np.array_equal(r.max_growth, brute.max(axis=-1))
+                assert np.array_equal(r.k_max_growth, k[np.argmax(brute, axis=-1)])
+                grow = brute > tol
+                assert np.array_equal(r.k_onset, np.where(grow.any(-1), k[np.argmax(grow, -1)], np.nan),
+                                      equal_nan=True)
+
+
+def test_quartic_roots_are_the_eigenvalues_to_screen_accuracy():
+    rng = np.random.default_rng(7)
+    M = rng.normal(size=(300, 4, 4)) + 1j * rng.normal(size=(300, 4, 4))
+    M[:50] = np.diag([1.0, 0.0, 0.0, 0.0])                 # triple zero root: Q = 0, the biquadratic branch
+    M[50:150] = M[50:150].real                             # real matrices: real roots and conjugate pairs
+    c = np.array([np.poly(m) for m in M])                  # numpy's coefficients, independent of the screen
+    z = st._quartic_roots(c[:, 1], c[:, 2], c[:, 3], c[:, 4])
+    ev = np.linalg.eigvals(M)
+    dist = np.abs(z[:, :, None] - ev[:, None, :])
+    assert np.max(np.min(dist, axis=-1)) < 1e-6            # every root is an eigenvalue
+    assert np.max(np.min(dist, axis=-2)) < 1e-6            # every eigenvalue is a root
