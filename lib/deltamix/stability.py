@@ -349,24 +349,29 @@ def _eigvals(k, M0, M1, M2):
     return np.linalg.eigvals(Mk)
 
 
+_CUBE_ROOTS_OF_UNITY = np.exp(2j * np.pi * np.arange(3) / 3.0)
+
+
 def _quartic_roots(a, b, c, d):
     """The four roots of z^4 + a z^3 + b z^2 + c z + d (complex arrays, vectorised): Ferrari's
     method (depressed quartic, resolvent cubic by Cardano, two quadratics), then one Newton step
     per root, taken only where it is short against the distance to the other roots (so that two
     roots of a cluster cannot be pulled onto one). Returns shape (..., 4). A screen only: its
     accuracy is checked by the caller (_max_real_eigenvalue)."""
-    P = b - 3.0 * a ** 2 / 8.0
-    Q = c - a * b / 2.0 + a ** 3 / 8.0
-    R = d - a * c / 4.0 + a ** 2 * b / 16.0 - 3.0 * a ** 4 / 256.0
+    a2 = a * a
+    P = b - 3.0 * a2 / 8.0
+    Q = c - a * b / 2.0 + a2 * a / 8.0
+    R = d - a * c / 4.0 + a2 * b / 16.0 - 3.0 * a2 * a2 / 256.0
     # resolvent m^3 + P m^2 + (P^2/4 - R) m - Q^2/8 = 0; m = t - P/3, t^3 + p t + q = 0
-    p = -P ** 2 / 12.0 - R
-    q = -P ** 3 / 108.0 + P * R / 3.0 - Q ** 2 / 8.0
-    disc = np.sqrt(q ** 2 / 4.0 + p ** 3 / 27.0)
+    P2 = P * P
+    p = -P2 / 12.0 - R
+    q = -P2 * P / 108.0 + P * R / 3.0 - Q * Q / 8.0
+    disc = np.sqrt(q * q / 4.0 + p * p * p / 27.0)
     u3 = np.where(np.abs(-q / 2.0 + disc) >= np.abs(-q / 2.0 - disc), -q / 2.0 + disc, -q / 2.0 - disc)
     u = u3 ** (1.0 / 3.0)
     best = np.zeros_like(u)
     for j in range(3):
-        uj = u * np.exp(2j * np.pi * j / 3.0)
+        uj = u * _CUBE_ROOTS_OF_UNITY[j]
         with np.errstate(divide="ignore", invalid="ignore"):
             mj = np.where(uj != 0, uj - p / (3.0 * uj), 0.0) - P / 3.0
         best = np.where(np.abs(mj) > np.abs(best), mj, best)
@@ -407,7 +412,7 @@ def _max_real_eigenvalue(k, M0, M1, M2, tol):
     _quartic_roots), good to ~1e-8 |M| even at exceptional points (square-root splitting), and
     LAPACK (the same call on the same matrix, so the same bits) is run only where the screen
     cannot decide: within 2 m of the mixture's largest screened value or within m of tol, with
-    the margin m = 1e-5 (1 + 4 max|M_ij|); and wherever the screen fails its own checks (the
+    the margin m = 1e-5 (1 + 4 (max|M0_ij| + k max|M1_ij| + k^2 max|M2_ij|)); and wherever the screen fails its own checks (the
     roots' elementary symmetric functions against the coefficients, agreement with LAPACK at the
     points computed by both). Outside those points the value returned is the screen's, which
     is below the maximum by more than m and on the same side of tol as LAPACK's. If a check
@@ -416,22 +421,42 @@ def _max_real_eigenvalue(k, M0, M1, M2, tol):
     M0, M1, M2 = np.broadcast_arrays(M0, M1, M2)
     bshape = M0.shape[:-2]
     f0, f1, f2 = (m.reshape((-1, 4, 4)) for m in (M0, M1, M2))
-    Mk = (f0[..., None, :, :] + 1j * k[:, None, None] * f1[..., None, :, :]
-          + (k ** 2)[:, None, None] * f2[..., None, :, :])                    # (n, nk, 4, 4)
-    if not np.all(np.isfinite(Mk)):
-        return np.linalg.eigvals(Mk).real.max(axis=-1).reshape(bshape + k.shape)
-    # characteristic polynomial z^4 - e1 z^3 + e2 z^2 - e3 z + e4 (Newton's identities)
-    Mk2 = Mk @ Mk
-    t1 = np.trace(Mk, axis1=-2, axis2=-1)
-    t2 = np.trace(Mk2, axis1=-2, axis2=-1)
-    t3 = np.einsum("...ij,...ji->...", Mk2, Mk)
-    t4 = np.einsum("...ij,...ji->...", Mk2, Mk2)
+
+    def matrices(i, kk):          # M(k) exactly as _eigvals builds it (same operations, same bits)
+        return (f0[i] + 1j * kk[:, None, None] * f1[i] + (kk ** 2)[:, None, None] * f2[i])
+
+    def lapack_all():
+        return np.linalg.eigvals(f0[..., None, :, :] + 1j * k[:, None, None] * f1[..., None, :, :]
+                                 + (k ** 2)[:, None, None] * f2[..., None, :, :]).real.max(axis=-1)
+
+    if not (np.all(np.isfinite(f0)) and np.all(np.isfinite(f1)) and np.all(np.isfinite(f2))):
+        return lapack_all().reshape(bshape + k.shape)
+    # characteristic polynomial z^4 - e1 z^3 + e2 z^2 - e3 z + e4 (Newton's identities) from the
+    # traces t_j(k) = tr M(k)^j, polynomials in k of degree 2j: their coefficients come from
+    # products of the (n, 4, 4) coefficient matrices of M(k) = C0 + k C1 + k^2 C2, and are then
+    # evaluated on the k grid (Horner), so no (n, nk, 4, 4) array is formed
+    C1 = [f0.astype(complex), 1j * f1, f2.astype(complex)]
+    C2 = [sum(C1[i] @ C1[m - i] for i in range(max(0, m - 2), min(m, 2) + 1)) for m in range(5)]
+    trp = lambda X, Y: np.einsum("nij,nji->n", X, Y)
+    c_t1 = [np.trace(C, axis1=-2, axis2=-1) for C in C1]
+    c_t2 = [np.trace(C, axis1=-2, axis2=-1) for C in C2]
+    c_t3 = [sum(trp(C2[i], C1[m - i]) for i in range(max(0, m - 2), min(m, 4) + 1)) for m in range(7)]
+    c_t4 = [sum(trp(C2[i], C2[m - i]) for i in range(max(0, m - 4), min(m, 4) + 1)) for m in range(9)]
+
+    def horner(c):
+        out = np.broadcast_to(c[-1][:, None], (f0.shape[0], k.size)).astype(complex)
+        for cc in c[-2::-1]:
+            out = out * k + cc[:, None]
+        return out
+
+    t1, t2, t3, t4 = (horner(c) for c in (c_t1, c_t2, c_t3, c_t4))
     e1 = t1
     e2 = (e1 * t1 - t2) / 2.0
     e3 = (e2 * t1 - e1 * t2 + t3) / 3.0
     e4 = (e3 * t1 - e2 * t2 + e1 * t3 - t4) / 4.0
     z = _quartic_roots(-e1, e2, -e3, e4)
-    scale = 1.0 + 4.0 * np.max(np.abs(Mk), axis=(-2, -1))                        # >= 1 + |M|_2
+    amax = lambda f: np.max(np.abs(f), axis=(-2, -1))[:, None]
+    scale = 1.0 + 4.0 * (amax(f0) + k * amax(f1) + k ** 2 * amax(f2))          # >= 1 + |M(k)|_2
     # the roots reproduce the coefficients (a failed Ferrari branch does not)
     z0, z1, z2, z3 = np.moveaxis(z, -1, 0)
     sym = [z0 + z1 + z2 + z3,
@@ -445,9 +470,10 @@ def _max_real_eigenvalue(k, M0, M1, M2, tol):
     margin = 1e-5 * scale
     top = np.max(np.where(bad, -np.inf, screen), axis=-1)
     need = bad | (screen >= top[:, None] - 2.0 * margin) | (np.abs(screen - tol) <= margin)
-    exact = np.linalg.eigvals(Mk[need]).real.max(axis=-1)
+    i_mix, i_k = np.nonzero(need)
+    exact = np.linalg.eigvals(matrices(i_mix, k[i_k])).real.max(axis=-1)
     if np.any(~(np.abs(exact - screen[need]) <= 0.1 * margin[need]) & ~bad[need]):
-        return np.linalg.eigvals(Mk).real.max(axis=-1).reshape(bshape + k.shape)
+        return lapack_all().reshape(bshape + k.shape)
     screen[need] = exact
     return screen.reshape(bshape + k.shape)
 
