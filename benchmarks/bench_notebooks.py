@@ -10,8 +10,9 @@ in the same run: one Maxwellian HSS chain, ``transport.coefficients`` on the sta
                    with characteristic-polynomial roots); their ratio is the screen's gain.
   table_smallk     modes_for_mixture + small_k_coefficients of notebooks/table_smallk.ipynb.
   precision (d=2)  with --precision: the mp checks of notebooks/precision_report.ipynb in d = 2
-                   (the d = 3 version is dominated by the mpmath weak-form quadrature of
-                   hp/collision_quadrature.py, about 10 x the d = 2 time).
+                   (the d = 3 notebook costs about 4 x the d = 2 one, 18.6 s against 4.6 s user
+                   CPU in one loaded measurement, most of it the mpmath weak-form quadrature of
+                   hp/collision_quadrature.py on 3^3 x 3^2 x 8 nodes; not timed here).
 
 Run: .venv/bin/python benchmarks/bench_notebooks.py [--dim 2] [--repeats 3] [--precision]
 Single core: OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 (set below before numpy loads).
