@@ -34,10 +34,15 @@ PIP         := $(VPY) -m pip --disable-pip-version-check
 PIP_VERBOSITY ?= -q
 PIP_INSTALL := $(PIP) install $(PIP_VERBOSITY) --progress-bar off --require-hashes
 
-# Lock tool (only for `make lock`): uv, pinned, in a scratch venv under build/ (git-ignored).
-UV_VERSION  ?= 0.13.15
+# The installer: uv (pinned and hash-checked in tools.lock), in a scratch venv under build/
+# (git-ignored), installs environment.lock into .venv and runs `make lock`. INSTALLER=pip
+# installs environment.lock with pip alone (the same hash-checked packages, about 2 min slower).
+INSTALLER   ?= uv
+TOOLS_LOCK  := tools.lock
+UV_VERSION  := $(shell sed -n 's/^uv==\([0-9.]*\).*/\1/p' $(TOOLS_LOCK))
 UV_VENV     := build/uv-venv
 UV          := $(UV_VENV)/bin/uv
+UV_INSTALL  := $(UV) pip install --quiet --require-hashes --python $(VPY)
 LOCK_CMD    := pip compile --generate-hashes --python-version 3.11 $(REQS) -o $(LOCK)
 
 PROFILE_DIR := workflow/profiles/default
@@ -60,7 +65,7 @@ help:
 venv: $(STAMP_LOCK) $(STAMP_EDIT)
 	@echo "==> $(VENV) is up to date with $(LOCK) ($$($(VPY) --version), $$(grep -c '^[a-z0-9]' $(LOCK)) locked packages)"
 
-$(STAMP_LOCK): $(LOCK)
+$(STAMP_LOCK): $(LOCK) $(TOOLS_LOCK)
 	@command -v $(PYTHON) >/dev/null 2>&1 || { \
 	  echo "ERROR: '$(PYTHON)' not found on PATH; install CPython 3.11 or run 'make PYTHON=/path/to/python3.11 ...'" >&2; exit 1; }
 	@$(PYTHON) -c 'import sys; sys.exit(0 if sys.version_info[:2] == (3, 11) else 1)' || { \
@@ -68,23 +73,51 @@ $(STAMP_LOCK): $(LOCK)
 	@if [ -e $(VENV) ]; then echo "==> $(LOCK) is newer than $(VENV) (or its last install failed): rebuilding $(VENV) from scratch"; rm -rf $(VENV); fi
 	@echo "==> creating $(VENV) with $$(command -v $(PYTHON))"
 	$(PYTHON) -m venv $(VENV)
-	@echo "==> installing the build backend (setuptools, wheel) from $(LOCK), hash-checked"
+	@echo "==> installing the build backend (setuptools, wheel) from $(LOCK), hash-checked ($(INSTALLER))"
 	awk '/^(setuptools|wheel)==/{p=1} p{print} p && !/\\$$/{p=0}' $(LOCK) > $(VENV)/build-backend.lock
-	$(PIP_INSTALL) --no-deps --only-binary :all: -r $(VENV)/build-backend.lock
+	@if [ "$(INSTALLER)" = uv ]; then \
+	  $(MAKE) --no-print-directory $(UV) && \
+	  echo "$(UV_INSTALL) --no-deps --only-binary :all: -r $(VENV)/build-backend.lock" && \
+	  $(UV_INSTALL) --no-deps --only-binary :all: -r $(VENV)/build-backend.lock; \
+	elif [ "$(INSTALLER)" = pip ]; then \
+	  echo "$(PIP_INSTALL) --no-deps --only-binary :all: -r $(VENV)/build-backend.lock" && \
+	  $(PIP_INSTALL) --no-deps --only-binary :all: -r $(VENV)/build-backend.lock; \
+	else echo "ERROR: INSTALLER=$(INSTALLER); allowed: uv (default) or pip" >&2; exit 2; fi
 	@echo "==> installing every package of $(LOCK), hash-checked, no build isolation (no unhashed downloads)"
-	$(PIP_INSTALL) --no-build-isolation -r $(LOCK)
+	@if [ "$(INSTALLER)" = uv ]; then \
+	  echo "$(UV_INSTALL) --no-build-isolation -r $(LOCK)" && \
+	  $(UV_INSTALL) --no-build-isolation -r $(LOCK); \
+	else \
+	  echo "$(PIP_INSTALL) --no-build-isolation -r $(LOCK)" && \
+	  $(PIP_INSTALL) --no-build-isolation -r $(LOCK); \
+	fi
 	@echo "==> checking the installed set is consistent"
-	$(PIP) check
+	@if [ "$(INSTALLER)" = uv ]; then echo "$(UV) pip check --python $(VPY)"; $(UV) pip check --python $(VPY); \
+	else echo "$(PIP) check"; $(PIP) check; fi
 	@touch $@
 
 $(STAMP_EDIT): $(STAMP_LOCK) pyproject.toml
 	@echo "==> installing the deltamix package (lib/deltamix) in editable mode into $(VENV)"
-	$(PIP) install $(PIP_VERBOSITY) --progress-bar off --no-deps --no-build-isolation -e .
+	@if [ "$(INSTALLER)" = uv ]; then \
+	  $(MAKE) --no-print-directory $(UV) && \
+	  echo "$(UV) pip install --quiet --python $(VPY) --no-deps --no-build-isolation -e ." && $(UV) pip install --quiet --python $(VPY) --no-deps --no-build-isolation -e .; \
+	else echo "$(PIP) install $(PIP_VERBOSITY) --progress-bar off --no-deps --no-build-isolation -e ." && \
+	  $(PIP) install $(PIP_VERBOSITY) --progress-bar off --no-deps --no-build-isolation -e .; fi
 	@touch $@
 
 $(KERNEL_JSON): $(STAMP_LOCK)
 	@echo "==> registering Jupyter kernel '$(KERNEL_NAME)' inside $(VENV) (--sys-prefix, nothing global)"
 	$(VPY) -m ipykernel install --sys-prefix --name $(KERNEL_NAME) --display-name "Python 3.11 (deltamix .venv)"
+
+# uv itself, from tools.lock (pip, hash-checked, wheels only), in its own scratch venv.
+$(UV): $(TOOLS_LOCK)
+	@command -v $(PYTHON) >/dev/null 2>&1 || { echo "ERROR: '$(PYTHON)' not found on PATH" >&2; exit 1; }
+	@echo "==> installing uv==$(UV_VERSION) from $(TOOLS_LOCK) into $(UV_VENV) (hash-checked; the installer, not part of .venv)"
+	rm -rf $(UV_VENV)
+	$(PYTHON) -m venv $(UV_VENV)
+	$(UV_VENV)/bin/python -m pip install --disable-pip-version-check -q --progress-bar off --require-hashes --only-binary :all: -r $(TOOLS_LOCK)
+	@test "$$($(UV) --version | cut -d' ' -f2)" = "$(UV_VERSION)" || { echo "ERROR: $(UV) is not uv $(UV_VERSION)" >&2; exit 1; }
+	@touch $@
 
 # --------------------------------------------------------------------------- use
 figures: venv
@@ -160,13 +193,7 @@ report: site
 	$(VENV)/bin/snakemake --report results/report.html site
 
 # --------------------------------------------------------------------------- maintenance
-lock: $(REQS)
-	@command -v $(PYTHON) >/dev/null 2>&1 || { echo "ERROR: '$(PYTHON)' not found on PATH" >&2; exit 1; }
-	@if [ ! -x $(UV) ] || [ "$$($(UV) --version | cut -d' ' -f2)" != "$(UV_VERSION)" ]; then \
-	  echo "==> installing uv==$(UV_VERSION) into $(UV_VENV) (a scratch venv used only for locking)"; \
-	  rm -rf $(UV_VENV); $(PYTHON) -m venv $(UV_VENV); \
-	  $(UV_VENV)/bin/python -m pip install --disable-pip-version-check --progress-bar off -q uv==$(UV_VERSION); \
-	fi
+lock: $(REQS) $(UV)
 	@echo "==> uv $(LOCK_CMD)   (existing pins are kept where allowed; delete $(LOCK) first to re-resolve everything)"
 	@if [ -f $(LOCK) ]; then cp -p $(LOCK) $(LOCK).prev; fi
 	$(UV) $(LOCK_CMD)

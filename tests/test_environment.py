@@ -187,3 +187,16 @@ def test_numba_compiles_against_the_installed_numpy():
         pins = _pins()
         assert Version(np.__version__) == pins["numpy"]
         assert Version(numba.__version__) == pins["numba"]
+
+
+def test_the_installer_is_pinned_exactly_and_hash_checked():
+    """`make venv` installs environment.lock with uv from tools.lock (Makefile INSTALLER=uv): one
+    exact pin, sha256 hashes only, so the installer is as reproducible as what it installs."""
+    text = (ROOT / "tools.lock").read_text()
+    reqs = [ln for ln in text.splitlines() if ln and not ln.startswith((" ", "#"))]
+    assert len(reqs) == 1 and re.fullmatch(r"uv==\d+\.\d+\.\d+ \\", reqs[0]), reqs
+    hashes = re.findall(r"--hash=(\w+):([0-9a-f]+)", text)
+    assert hashes and all(a == "sha256" and len(h) == 64 for a, h in hashes), hashes
+    assert len(set(hashes)) == len(hashes)
+    make = (ROOT / "Makefile").read_text()
+    assert "INSTALLER   ?= uv" in make and "--require-hashes -r $(TOOLS_LOCK)" in make
