@@ -199,4 +199,4 @@ def test_the_installer_is_pinned_exactly_and_hash_checked():
     assert hashes and all(a == "sha256" and len(h) == 64 for a, h in hashes), hashes
     assert len(set(hashes)) == len(hashes)
     make = (ROOT / "Makefile").read_text()
-    assert "INSTALLER   ?= uv" in make and "--require-hashes -r $(TOOLS_LOCK)" in make
+    assert "INSTALLER   ?= uv" in make and "--require-hashes --only-binary :all: -r $(TOOLS_LOCK)" in make
