@@ -43,7 +43,11 @@ UV_VERSION  := $(shell sed -n 's/^uv==\([0-9.]*\).*/\1/p' $(TOOLS_LOCK))
 UV_VENV     := build/uv-venv
 UV          := $(UV_VENV)/bin/uv
 UV_INSTALL  := $(UV) pip install --quiet --require-hashes --python $(VPY)
-LOCK_CMD    := pip compile --generate-hashes --python-version 3.11 $(REQS) -o $(LOCK)
+# --no-emit-package: jsonschema's optional IRI format checker (rfc3987-syntax, pulled in only by
+# jupyter-events' jsonschema[format-nongpl]) builds three Earley parsers with lark when jsonschema
+# is imported: 2 s of CPU in every process that imports jsonschema (snakemake, and nbformat in
+# every notebook job). No schema here uses the "iri" formats; without it jsonschema skips them.
+LOCK_CMD    := pip compile --generate-hashes --python-version 3.11 $(REQS) -o $(LOCK) --no-emit-package rfc3987-syntax --no-emit-package lark
 
 PROFILE_DIR := workflow/profiles/default
 SMK_ARGS    ?=
@@ -83,13 +87,13 @@ $(STAMP_LOCK): $(LOCK) $(TOOLS_LOCK)
 	  echo "$(PIP_INSTALL) --no-deps --only-binary :all: -r $(VENV)/build-backend.lock" && \
 	  $(PIP_INSTALL) --no-deps --only-binary :all: -r $(VENV)/build-backend.lock; \
 	else echo "ERROR: INSTALLER=$(INSTALLER); allowed: uv (default) or pip" >&2; exit 2; fi
-	@echo "==> installing every package of $(LOCK), hash-checked, no build isolation (no unhashed downloads)"
+	@echo "==> installing exactly the packages of $(LOCK) (--no-deps: the lock is closed, pip check below), hash-checked, no build isolation (no unhashed downloads)"
 	@if [ "$(INSTALLER)" = uv ]; then \
-	  echo "$(UV_INSTALL) --no-build-isolation -r $(LOCK)" && \
-	  $(UV_INSTALL) --no-build-isolation -r $(LOCK); \
+	  echo "$(UV_INSTALL) --no-deps --no-build-isolation -r $(LOCK)" && \
+	  $(UV_INSTALL) --no-deps --no-build-isolation -r $(LOCK); \
 	else \
-	  echo "$(PIP_INSTALL) --no-build-isolation -r $(LOCK)" && \
-	  $(PIP_INSTALL) --no-build-isolation -r $(LOCK); \
+	  echo "$(PIP_INSTALL) --no-deps --no-build-isolation -r $(LOCK)" && \
+	  $(PIP_INSTALL) --no-deps --no-build-isolation -r $(LOCK); \
 	fi
 	@echo "==> checking the installed set is consistent"
 	@if [ "$(INSTALLER)" = uv ]; then echo "$(UV) pip check --python $(VPY)"; $(UV) pip check --python $(VPY); \

@@ -33,6 +33,7 @@ LOCK = ROOT / "environment.lock"
 REQS = ROOT / "requirements.in"
 LOCK_COMMAND = (
     "uv pip compile --generate-hashes --python-version 3.11 requirements.in -o environment.lock"
+    " --no-emit-package rfc3987-syntax --no-emit-package lark"
 )
 IN_PROJECT_VENV = Path(sys.prefix).resolve() == (ROOT / ".venv").resolve()
 
@@ -200,3 +201,21 @@ def test_the_installer_is_pinned_exactly_and_hash_checked():
     assert len(set(hashes)) == len(hashes)
     make = (ROOT / "Makefile").read_text()
     assert "INSTALLER   ?= uv" in make and "--require-hashes --only-binary :all: -r $(TOOLS_LOCK)" in make
+
+
+def test_jsonschemas_optional_iri_checker_is_left_out_and_no_schema_here_needs_it():
+    """rfc3987-syntax (jsonschema's optional "iri" format checker, via jupyter-events'
+    jsonschema[format-nongpl]) compiles three lark Earley grammars whenever jsonschema is
+    imported: 2 s of CPU in snakemake and in every notebook job (nbformat imports jsonschema).
+    `make lock` leaves it out (Makefile LOCK_CMD); nothing here validates an "iri" format."""
+    pins = _pins()
+    assert "rfc3987-syntax" not in pins and "lark" not in pins
+    text = LOCK.read_text()
+    assert "# The following packages were excluded from the output:\n# rfc3987-syntax\n# lark" in text
+    if IN_PROJECT_VENV:
+        import importlib.util
+        assert importlib.util.find_spec("rfc3987_syntax") is None, "installed although not locked"
+    schemas = [p for p in ROOT.glob("workflow/schemas/*") if p.is_file()]
+    assert schemas
+    for p in schemas:
+        assert not re.search(r"format['\"]?\s*:\s*['\"]?iri", p.read_text()), p

@@ -24,6 +24,7 @@ import shutil
 import subprocess
 import sys
 import time
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -177,16 +178,14 @@ def slurm_run(tmp_path_factory):
     times = {"install": install_s}
     try:
         times["start"] = cluster.start()
-        # first alone: it fills the numba cache for all runs
+        # first alone: it fills the numba cache for all runs; then the other two side by side
         times["local"] = [local_run(root, POINTS[0], local, env)]
-        # the Snakemake process mostly waits between its status checks: run the other local
-        # points meanwhile
+        with ThreadPoolExecutor(max_workers=2) as pool:
+            times["local"] += list(pool.map(lambda p: local_run(root, p, local, env), POINTS[1:]))
+        # then Slurm alone: the plugin checks the jobs' status at 2, 14, 36, 68, ... s (each
+        # interval 10 s longer than the last while no job has finished), so jobs that do not
+        # compete with the local runs are seen done one or two checks earlier
         smk = SnakemakeRun(root, env)
-        try:
-            times["local"] += [local_run(root, p, local, env) for p in POINTS[1:]]
-        except BaseException:
-            smk.wait(0)
-            raise
         smk.wait(SNAKEMAKE_TIMEOUT_S)
         times["slurm"] = smk.seconds
         submitted = {s: j for j, s in re.findall(
