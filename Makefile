@@ -42,6 +42,8 @@ TOOLS_LOCK  := tools.lock
 UV_VERSION  := $(shell sed -n 's/^uv==\([0-9.]*\).*/\1/p' $(TOOLS_LOCK))
 UV_VENV     := build/uv-venv
 UV          := $(UV_VENV)/bin/uv
+# No --compile-bytecode: compiling every module of every package costs more than Python compiling,
+# on first import, the modules that are used (measured: make venv 23 s without, 126 s with).
 UV_INSTALL  := $(UV) pip install --quiet --require-hashes --python $(VPY)
 # --no-emit-package: jsonschema's optional IRI format checker (rfc3987-syntax, pulled in only by
 # jupyter-events' jsonschema[format-nongpl]) builds three Earley parsers with lark when jsonschema
