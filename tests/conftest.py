@@ -61,8 +61,8 @@ def _restore_mpmath_precision():
 
 @pytest.fixture(scope="session")
 def e2e(tmp_path_factory):
-    """The whole workflow (d = 2) run from nothing in a copy of the repository (2 cores) under
-    another machine's settings, then a dry run (tests/test_workflow.py::_e2e). Shared by
-    test_workflow.py and test_site.py."""
+    """The whole workflow (d = 2, d = 3 and the site: targets `all site`) run from nothing in a
+    copy of the repository (2 cores) under another machine's settings, then a dry run
+    (tests/test_workflow.py::_e2e). Shared by test_workflow.py and test_site.py."""
     from test_workflow import _e2e, _other_machine_env
-    return _e2e(tmp_path_factory, "e2e", _other_machine_env())
+    return _e2e(tmp_path_factory, "e2e", _other_machine_env(), targets=("all", "site"))

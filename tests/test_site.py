@@ -42,7 +42,6 @@ from test_workflow import SNAKEMAKE, _compare_csv, _dsmc_csvs, run  # noqa: E402
 
 CONFIG = yaml.safe_load((REPO / "config" / "config.yaml").read_text())
 ARTEFACTS = REPO / "results" / "screenshots"
-SITE_BUILD_BUDGET_S = 3600   # a hang guard only: a slow machine must not fail
 
 
 def need_chromium():
@@ -62,13 +61,9 @@ def d3_targets():
 # ------------------------------------------------------------------------------- the site
 @pytest.fixture(scope="session")
 def site(e2e):
-    assert e2e.full.returncode == 0, e2e.full.stderr[-3000:]
-    t0 = time.perf_counter()
-    res = run([*SNAKEMAKE, "--workflow-profile", "workflow/profiles/default", "--cores", "2",
-               "site"], cwd=e2e.root, timeout=SITE_BUILD_BUDGET_S)
-    wall = time.perf_counter() - t0
-    print(f"\nsnakemake site (d = 3 build from nothing + site): {wall:.1f} s wall")
-    assert res.returncode == 0, res.stdout[-4000:] + res.stderr[-4000:]
+    """The copy in which the e2e rebuild (targets `all site`) built d = 2, d = 3 and the site."""
+    assert e2e.full.returncode == 0, e2e.full.stdout[-4000:] + e2e.full.stderr[-4000:]
+    assert (e2e.root / "results" / "site" / "index.html").is_file()
     return e2e.root
 
 
@@ -81,7 +76,8 @@ def browser(tmp_path_factory):
 
 @pytest.mark.slow
 def test_d3_build_from_nothing_gives_the_committed_d3_outputs(site):
-    """`--config dim=3`'s outputs (here built for the site) are the committed figures/d3/:
+    """`--config dim=3`'s outputs (built from nothing by the e2e rebuild, under another machine's
+    settings, together with d = 2 and the site) are the committed figures/d3/:
     figures byte for byte, data at the regression test's tolerance (simulations bit for bit)."""
     dsmc = {Path(p).name for p in _dsmc_csvs()}
     for name in d3_targets():

@@ -582,9 +582,10 @@ def _repository_files():
     return [f for f in res.stdout.split("\0") if f and (REPO / f).is_file()]
 
 
-def _e2e(tmp_path_factory, name, env_extra=None):
-    """Copy the repository without any declared output, run the whole workflow there (2 cores)
-    with ``env_extra`` added to the environment, then a dry run."""
+def _e2e(tmp_path_factory, name, env_extra=None, targets=()):
+    """Copy the repository without any declared output, run the whole workflow there (2 cores;
+    ``targets``, default the default target) with ``env_extra`` added to the environment, then
+    a dry run of the same targets."""
     root = tmp_path_factory.mktemp(name) / "repo"
     declared = all_declared_outputs()
     for f in _repository_files():
@@ -599,18 +600,19 @@ def _e2e(tmp_path_factory, name, env_extra=None):
         env = {k: v for k, v in os.environ.items() if k not in MACHINE_SETTINGS}
         env.update(env_extra)
     load = os.getloadavg()[0]
-    full, full_s, full_cpu = _timed([*SNAKEMAKE, *profile], root, E2E_TIMEOUT_S, env)
-    noop, noop_s, noop_cpu = _timed([*SNAKEMAKE, *profile, "-n"], root, 600, env)
-    print(f"\n{name}: full rebuild {full_s:.1f} s wall, {full_cpu:.1f} s CPU; no-op dry run "
+    full, full_s, full_cpu = _timed([*SNAKEMAKE, *profile, *targets], root, E2E_TIMEOUT_S, env)
+    noop, noop_s, noop_cpu = _timed([*SNAKEMAKE, *profile, "-n", *targets], root, 600, env)
+    print(f"\n{name} ({' '.join(targets) or 'default target'}): full rebuild {full_s:.1f} s wall, {full_cpu:.1f} s CPU; no-op dry run "
           f"{noop_s:.2f} s wall, {noop_cpu:.2f} s CPU (load average at start {load:.1f})")
     return E2E(root, full, full_s, full_cpu, noop, noop_s, noop_cpu, load, dict(env_extra or {}))
 
 
-# The `e2e` fixture (session scope: tests/test_site.py builds the site in the same copy) is
-# defined in conftest.py with _e2e below. It is ONE rebuild from nothing, under another
-# machine's settings (_other_machine_env): compared with the committed outputs (made on another
-# CPU), it proves reproduction and machine independence at once (issue 15: one rebuild instead
-# of two). The timeout only guards against a hung job: it is far above any machine's rebuild
+# The `e2e` fixture (session scope, shared with tests/test_site.py) is defined in conftest.py
+# with _e2e below. It is ONE rebuild from nothing of everything (`all site`: d = 2, d = 3 and the
+# site, in one Snakemake run so that the two dimensions' jobs fill both cores together), under
+# another machine's settings (_other_machine_env): compared with the committed outputs (made on
+# another CPU), it proves reproduction and machine independence at once, in both dimensions
+# (issue 15: one rebuild instead of three). The timeout only guards against a hung job: it is far above any machine's rebuild
 # time (76 s quiet, ~4 min on a loaded 2-core machine), so that a slow machine never fails.
 E2E_TIMEOUT_S = 3600
 
