@@ -108,6 +108,27 @@ def test_slurm_profile_dry_run_plans_every_runnable_entry_with_its_resources():
             (campaign, point, resources)
 
 
+def test_a_dry_run_from_nothing_plans_every_entry_of_both_dimensions_and_the_site(tmp_path):
+    """The plan of the end-to-end rebuild (`all site` in a copy without any declared output), in
+    seconds instead of the rebuild's minutes: an entry that reads another entry's output must
+    name it so that Snakemake orders the two, and nothing may need a file that only an earlier
+    build would have left behind."""
+    root = tmp_path / "repo"
+    declared = all_declared_outputs()
+    for f in _repository_files():
+        if f not in declared:
+            (root / f).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(REPO / f, root / f)
+    _git_snapshot(root)
+    res = run([*SNAKEMAKE, "-n", "--workflow-profile", "workflow/profiles/default", "all", "site"],
+              cwd=root)
+    assert res.returncode == 0, res.stdout[-3000:] + res.stderr[-3000:]
+    jobs = _dry_run_jobs(res.stdout + res.stderr)
+    want = {rule for d in (2, 3) for rule in
+            (n if d == 2 else f"{n}_d3" for n in _dimension_module().targets(CONFIG, d))}
+    assert want | {"site"} <= set(jobs), sorted(want | {"site"} - set(jobs))
+
+
 def test_every_config_entry_declares_outputs_its_notebook_can_write():
     for name, e in CONFIG["figures"].items():
         assert e["notebook"].startswith("notebooks/") and e["notebook"].endswith(".ipynb")

@@ -159,12 +159,23 @@ def entry_resources(name):
     return res
 
 
+def declared_outputs():
+    """Every output any entry declares, in every dimension."""
+    return {o for d in DIMS for n in entry_names(d) for o in entry_outputs(n, d)}
+
+
 def entry_extra_inputs(name):
     """Files an entry depends on besides its notebook and the library: `extra_inputs`, a list
-    of glob patterns relative to the repository (e.g. a committed reference run). A pattern
-    that matches no file is an error (the dependency would silently vanish)."""
+    of paths or glob patterns relative to the repository (e.g. a committed reference run). A
+    path that another entry declares as an output is taken as it is, so that Snakemake builds
+    that entry first (also from nothing, when the file does not exist yet). A pattern that
+    matches no file is an error (the dependency would silently vanish)."""
     files = []
+    declared = declared_outputs()
     for pattern in entry(name).get("extra_inputs", []):
+        if pattern in declared:
+            files.append(pattern)
+            continue
         found = sorted(str(p) for p in Path().glob(pattern) if p.is_file())
         if not found:
             raise ValueError(f"{name}: extra_inputs pattern {pattern!r} matches no file")
