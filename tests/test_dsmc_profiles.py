@@ -427,7 +427,10 @@ def test_a_gravity_column_alone_gives_a_over_one_plus_b_kappa_and_so_the_sign_of
     run = Z.ColumnProfiles(_synthetic_run(lnp, lnT, a, b, c, 0.0, 4, 3))
     theory = {k: 0.0 for k in ("a", "b", "a_coupled", "b_coupled", "kappa", "T1_over_T2",
                                "delta_star")}
-    r = Z.gravity_point(run, None, exclusion=0.0, theory=theory)
+    with pytest.raises(ValueError, match="sonine="):
+        Z.gravity_point(run, None, exclusion=0.0, theory=theory)
+    sonine = {k: 0.0 for k in ("a", "b", "T1_over_T2", "delta_star", "a2_1", "a2_2")}
+    r = Z.gravity_point(run, None, exclusion=0.0, theory=theory, sonine=sonine)
     assert r["a_apparent"] == pytest.approx(a / (1 + b * kap), rel=1e-9)
     assert r["kappa"] == pytest.approx(kap, rel=1e-9)
     w = r["x1_window"] * (1 - r["x1_window"])

@@ -89,6 +89,9 @@ def gravity_point(gravity, mix, exclusion=2.0, theory=None, sonine=None):
            "kappa_se": kap[1], "exclusion": exclusion, "lambda_over_g_inf": app.a / w,
            "lambda_over_g_inf_se": app.a_se / w, "b_kappa_coupled": th["b_coupled"] * kap[0]}
     row.update({f"theory_{k}": th[k] for k in THEORY_FIELDS})
+    if sonine is None and mix is None:
+        raise ValueError("gravity_point: without the mixture (mix=None) pass the Sonine-HSS "
+                         "ratios as sonine= (the keys of theory_ratios_sonine_hss)")
     son = sonine if sonine is not None else theory_ratios_sonine_hss(mix)
     row.update(_sonine_columns(son))
     row["theory_lambda_over_g_inf"] = th["a"] / w
