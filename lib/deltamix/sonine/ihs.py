@@ -1,0 +1,154 @@
+"""Inelastic hard spheres (Delta = 0): the order-N Sonine Galerkin around the homogeneous cooling
+state (HCS) of one species, Maxwellian reference (a2 = 0); derivation: docs/sonine_galerkin.md Sec. 6b.
+
+At Delta = 0 there is no steady state: the reference state cools, d_t T = -zeta0 T, and the
+first-order Chapman-Enskog equations of the one-species problem (Brey, Dufty, Kim & Santos, PRE 58,
+4638 (1998)) carry the time derivative of the normal solution,
+
+    (-zeta0 T d_T - zeta0/2 + L) A = A_src        (grad ln T; heat flux)
+    (-zeta0 T d_T + L) B = zeta0 A                (grad ln n; B_src = 0 for a Maxwellian f^(0))
+    (-zeta0 T d_T + L) C = C_src                  (grad u; stress)
+
+(the zeta0/2 and zeta0 A come from d_t grad ln T = -grad zeta0 = -zeta0 (grad ln n + grad ln T/2)).
+With the trial functions of ``mono`` (f_M v L_k^(d/2)(v^2), k = 1..N; f_M (v v - v^2/d) L_k^(d/2+1)(v^2),
+k = 0..N) the collision matrix Lam is the Delta-model's at Delta* = 0 (``mono._like_pair``) and
+-zeta0 T d_T projects, through x L_k^(a)'(x) = k L_k^(a) - (k+a) L_(k-1)^(a), onto a lower
+bidiagonal matrix (G_k = n_k/2 the per-component norms, n_k = binom(k+a, k)):
+
+    heat flux, a = d/2:    Z^A[k,k] = -zeta (k+1) G_k,     Z^A[k,k-1] = zeta (k+a) G_(k-1)
+                           Z^B[k,k] = -zeta (k+1/2) G_k,   Z^B[k,k-1] = zeta (k+a) G_(k-1)
+    stress, a = d/2+1:     Z^C[k,k] = -zeta (k+1/2) G_k,   Z^C[k,k-1] = zeta (k+a) G_(k-1)
+
+    (Lam + Z^A) a = r,  r_k = delta_k1 (d+2)/4;   (Lam + Z^B) b = zeta G a;   (Lam + Z^C) e = -delta_k0
+
+    kappa* = (d+2)/2 a_1,  mu* = (d+2)/2 b_1,  eta* = -e_0/2,
+
+zeta = zeta0* of ``cooling.zeta0_mono`` at Delta* = 0, sqrt2 cd (1 - alpha^2). Units are the
+library's (nu = n sigma^(d-1) sqrt(2T/m): eta = (p/nu) eta*, kappa = (p/(m nu)) kappa*,
+mu = (T^2/(m nu)) mu*); ``elastic_units`` converts to BDKS's eta/eta0, kappa/kappa0, n mu/(T kappa0).
+Order 1 (vector) and 0 (tensor) are BDKS's first Sonine forms with a2 = 0,
+
+    eta* = 1/(nu_eta* - zeta*/2),  kappa* = ((d-1)/d)/(nu_kappa* - 2 zeta*),  mu* = 2 zeta* kappa*/(2 nu_kappa* - 3 zeta*)
+
+(in BDKS units, nu_eta* = (1+alpha)(2d+3-3alpha)/(4d), nu_kappa* = (1+alpha)(11d+16-3(d+8)alpha)/(16d),
+zeta* = (d+2)(1-alpha^2)/(4d): ``first_sonine_bdks``); at alpha = 1 every order is ``mono``'s
+(Chapman-Cowling).
+"""
+from __future__ import annotations
+
+import math
+
+import mpmath
+import numpy as np
+
+from ..cooling import zeta0_mono
+from .galerkin import laguerre_norm
+from .mono import _like_pair
+
+__all__ = ["cooling_matrix", "hcs_transport_mono", "elastic_units", "first_sonine_bdks"]
+
+_KINDS = ("A", "B", "C")
+
+
+def cooling_matrix(kind, N, dim, zeta=1):
+    """The projected cooling operator Z (module doc) for ``kind`` "A" (heat flux, grad T), "B"
+    (heat flux, grad n; both on k = 1..N, a = d/2) or "C" (stress, k = 0..N, a = d/2+1), as a
+    list of lists (rows: test k, columns: trial l), times ``zeta`` (float or mpf)."""
+    if kind not in _KINDS:
+        raise ValueError(f"kind must be 'A', 'B' or 'C'; got {kind!r}")
+    mp = isinstance(zeta, mpmath.mpf)
+    a = (mpmath.mpf(dim) / 2 if mp else dim / 2) + (1 if kind == "C" else 0)
+    ks = list(range(0, N + 1)) if kind == "C" else list(range(1, N + 1))
+    half = mpmath.mpf(1) / 2 if mp else 0.5
+    shift = half if kind != "A" else 1
+    G = {k: laguerre_norm(k, a) * half for k in range(N + 1)}
+    Z = [[0 * zeta for _ in ks] for _ in ks]
+    for r, k in enumerate(ks):
+        Z[r][r] = -zeta * (k + shift) * G[k]
+        if r > 0:
+            Z[r][r - 1] = zeta * (k + a) * G[k - 1]
+    return Z
+
+
+def _check(alpha, dim, N, nmin):
+    if not (isinstance(N, (int, np.integer)) and N >= nmin):
+        raise ValueError(f"sonine order N must be an integer >= {nmin}; got {N!r}")
+    if not (isinstance(dim, (int, np.integer)) and dim >= 2):
+        raise ValueError(f"dimension d must be an integer >= 2; got {dim!r}")
+    a = np.asarray(float(alpha) if isinstance(alpha, mpmath.mpf) else alpha, dtype=float)
+    if not np.all((a > 0) & (a <= 1)):
+        raise ValueError(f"alpha must lie in (0, 1]; got {alpha!r}")
+
+
+def hcs_transport_mono(alpha, dim=3, N=1, N_stress=None):
+    """(eta*, kappa*, mu*) of one IHS species (Delta = 0) around the Maxwellian HCS at Sonine order
+    N of the heat flux (N >= 1) and N_stress of the stress (default N - 1, the same number of
+    polynomials as Chapman-Cowling's [eta]_N, [lambda]_N); module doc, docs/sonine_galerkin.md
+    Sec. 6b. Library units (``elastic_units`` for BDKS's). alpha: float array (broadcast) or mpf."""
+    if N_stress is None:
+        N_stress = N - 1
+    _check(alpha, dim, N, 1)
+    _check(alpha, dim, N_stress, 0)
+    d = dim
+    mp = isinstance(alpha, mpmath.mpf)
+    zero = mpmath.mpf(0) if mp else 0.0
+    zeta = zeta0_mono(alpha, zero, d)
+    LamV, _ = _like_pair("vector", alpha, zero, d, N)
+    LamT, _ = _like_pair("tensor", alpha, zero, d, N_stress)
+    if mp:
+        G = [laguerre_norm(k, mpmath.mpf(d) / 2) / 2 for k in range(1, N + 1)]
+
+        def system(Lam, kind, n):
+            Z = cooling_matrix(kind, n, d, zeta)
+            return mpmath.matrix(Lam.tolist()) + mpmath.matrix(Z)
+        Lv = LamV[0, 1:, 1:]
+        A = system(Lv, "A", N)
+        a = mpmath.lu_solve(A, mpmath.matrix([mpmath.mpf(d + 2) / 4] + [0] * (N - 1)))
+        b = mpmath.lu_solve(system(Lv, "B", N), mpmath.matrix([zeta * G[k] * a[k] for k in range(N)]))
+        e = mpmath.lu_solve(system(LamT[0], "C", N_stress), mpmath.matrix([-1] + [0] * N_stress))
+        f = mpmath.mpf(d + 2) / 2
+        return -e[0] / 2, f * a[0], f * b[0]
+    shape = np.shape(np.asarray(alpha, dtype=float))
+    zeta = np.ravel(np.broadcast_to(np.asarray(zeta, dtype=float), shape))
+
+    def Zmat(kind, n):
+        return zeta[:, None, None] * np.array(cooling_matrix(kind, n, d, 1.0))[None]
+    Lv = LamV[:, 1:, 1:]
+    m = Lv.shape[0]
+    r = np.zeros((m, N))
+    r[:, 0] = (d + 2) / 4
+    a = np.linalg.solve(Lv + Zmat("A", N), r[..., None])[..., 0]
+    G = np.array([laguerre_norm(k, d / 2) / 2 for k in range(1, N + 1)])
+    b = np.linalg.solve(Lv + Zmat("B", N), (zeta[:, None] * G * a)[..., None])[..., 0]
+    rt = np.zeros((m, N_stress + 1))
+    rt[:, 0] = -1
+    e = np.linalg.solve(LamT + Zmat("C", N_stress), rt[..., None])[..., 0]
+    f = (d + 2) / 2
+    return tuple(v.reshape(shape) for v in (-e[:, 0] / 2, f * a[:, 0], f * b[:, 0]))
+
+
+def elastic_units(dim, like=None):
+    """(c_eta, c_kappa): eta/eta0 = c_eta eta*, kappa/kappa0 = c_kappa kappa*, n mu/(T kappa0) =
+    c_kappa mu* for the library's eta*, kappa*, mu* (module doc), with BDKS's elastic first-Sonine
+    eta0 = (d+2) Gamma(d/2)/(8 pi^((d-1)/2)) sqrt(mT)/sigma^(d-1), kappa0 = d(d+2)/(2(d-1)) eta0/m:
+    c_eta = nu0/nu = 1/r, c_kappa = 2(d-1)/(d(d+2) r), r = nu/nu0 = sqrt2 (d+2) Gamma(d/2)/(8 pi^((d-1)/2))."""
+    if isinstance(like, mpmath.mpf):
+        d = mpmath.mpf(dim)
+        r = mpmath.sqrt(2) * (d + 2) * mpmath.gamma(d / 2) / (8 * mpmath.pi ** ((d - 1) / 2))
+    else:
+        d = dim
+        r = math.sqrt(2) * (d + 2) * math.gamma(d / 2) / (8 * math.pi ** ((d - 1) / 2))
+    return 1 / r, 2 * (d - 1) / (d * (d + 2) * r)
+
+
+def first_sonine_bdks(alpha, dim=3):
+    """(eta*, kappa*, mu*) of Brey, Dufty, Kim & Santos, PRE 58, 4638 (1998), first Sonine, in
+    their units (eta0, kappa0, kappa0 T/n), with the HCS cumulant a2 = 0 (module doc; the general-d
+    standard first-Sonine forms as restated by Garzo, Santos & Montanero, Physica A 376, 94 (2007),
+    with a2 = 0): the published closed forms the Galerkin is tested against."""
+    d = dim
+    nu_eta = (1 + alpha) * (2 * d + 3 - 3 * alpha) / (4 * d)
+    nu_kappa = (1 + alpha) * (11 * d + 16 - 3 * (d + 8) * alpha) / (16 * d)
+    zeta = (d + 2) * (1 - alpha) * (1 + alpha) / (4 * d)
+    kappa = (d - 1) / d / (nu_kappa - 2 * zeta)
+    return 1 / (nu_eta - zeta / 2), kappa, 2 * zeta * kappa / (2 * nu_kappa - 3 * zeta)
