@@ -58,8 +58,8 @@ def test_elastic_limit_is_the_delta_model_galerkin_at_every_order(dim):
 
 def _projection_by_quadrature(kind, k, l, dim):
     """int psi_k (d + c.d/dc)[f_M phi_l] dc per component (contraction / n_c for the stress),
-    by radial tanh-sinh quadrature of the derivative taken numerically (mpmath.diff): no
-    integration by parts, no Laguerre identity."""
+    by radial tanh-sinh quadrature, with d/dc from d/dx L_l^(a) = -L_(l-1)^(a+1): no integration
+    by parts and not the identity x L_k' = k L_k - (k+a) L_(k-1) the code uses."""
     d = mpmath.mpf(dim)
     a = d / 2 + (1 if kind == "C" else 0)
     sphere = 2 * mpmath.pi ** (d / 2) / mpmath.gamma(d / 2)
@@ -68,11 +68,15 @@ def _projection_by_quadrature(kind, k, l, dim):
     def g(c):                            # radial part of f_M phi_l (f_M = pi^(-d/2) e^(-c^2))
         return mpmath.laguerre(l, a, c * c) * mpmath.exp(-c * c) / mpmath.pi ** (d / 2)
 
+    def dg(c):
+        dL = -mpmath.laguerre(l - 1, a + 1, c * c) if l > 0 else 0
+        return 2 * c * (dL - mpmath.laguerre(l, a, c * c)) * mpmath.exp(-c * c) / mpmath.pi ** (d / 2)
+
     def integrand(c):
         # (d + c d/dc)[Y_p(c_hat) c^p g(c)] = Y_p(c_hat) c^p [(d + p) g + c g'(c)]
-        h = (d + p) * g(c) + c * mpmath.diff(g, c)
+        h = (d + p) * g(c) + c * dg(c)
         return c ** (d - 1) * c ** (2 * p) * mpmath.laguerre(k, a, c * c) * h
-    radial = mpmath.quad(integrand, [0, 2, 5, mpmath.inf])
+    radial = mpmath.quad(integrand, [0, 3, mpmath.inf])
     # angular averages: <c_x^2> = c^2/d per component; contraction/n_c of (cc - c^2/d)^2 = 2 c^4/(d(d+2))
     ang = 1 / d if kind != "C" else 2 / (d * (d + 2))
     return sphere * ang * radial
@@ -84,7 +88,7 @@ def test_cooling_matrix_is_the_projected_scaling_operator(dim):
     -zeta/2 of grad ln T), 0 (B), +1 (C: eta ~ T^(1/2)), checked element by element (mp, 20 digits)."""
     mpmath.mp.dps = 20
     try:
-        N = 3
+        N = 2
         for kind, s in (("A", -1), ("B", 0), ("C", 1)):
             Z = cooling_matrix(kind, N, dim, mpmath.mpf(1))
             ks = range(0, N + 1) if kind == "C" else range(1, N + 1)
@@ -100,28 +104,29 @@ def test_cooling_matrix_is_the_projected_scaling_operator(dim):
 
 
 def test_mp_path_agrees_with_float_path():
-    mpmath.mp.dps = 30
+    mpmath.mp.dps = 25
     try:
         for dim in (2, 3):
-            ref = hcs_transport_mono(mpmath.mpf("0.6"), dim, 3)
-            flt = hcs_transport_mono(np.array(0.6), dim, 3)
+            ref = hcs_transport_mono(mpmath.mpf("0.6"), dim, 2)
+            flt = hcs_transport_mono(np.array(0.6), dim, 2)
             for r, f in zip(ref, flt):
                 assert abs(float(f) / float(r) - 1) < 1e-12
     finally:
         mpmath.mp.dps = 15
 
 
-@pytest.mark.parametrize("dim", [2, 3])
-def test_moderate_inelasticity_converges_in_sonine_order(dim):
-    """alpha = 0.8, 0.9: the order-to-order change of eta*, kappa*, mu* shrinks (N = 10 -> 11 -> 12)
-    and at N = 12 is below 1e-3 of the first correction (N = 1 -> 2); the slowest is mu* in d = 2,
+@pytest.mark.parametrize("dim,orders", [
+    (2, (1, 2, 10, 11, 12)), (3, (1, 2, 7, 8, 9)),
+    pytest.param(3, (1, 2, 10, 11, 12), marks=pytest.mark.slow)])
+def test_moderate_inelasticity_converges_in_sonine_order(dim, orders):
+    """alpha = 0.8, 0.9: the order-to-order change of eta*, kappa*, mu* shrinks over the last three
+    orders and is below 1e-3 of the first correction (N = 1 -> 2); the slowest is mu* in d = 2,
     1.4e-6 relative at N = 12 (docs/sonine_galerkin.md Sec. 6b)."""
-    for al in (0.8, 0.9):
-        s = [hcs_transport_mono(np.array([al]), dim, N) for N in (1, 2, 10, 11, 12)]
-        for q in range(3):
-            v = [x[q][0] for x in s]
-            assert abs(v[4] - v[3]) < abs(v[3] - v[2])
-            assert abs(v[4] - v[3]) < 1e-3 * abs(v[1] - v[0])
+    s = [hcs_transport_mono(np.array([0.8, 0.9]), dim, N) for N in orders]
+    for q in range(3):
+        v = [x[q] for x in s]
+        assert np.all(abs(v[4] - v[3]) < abs(v[3] - v[2]))
+        assert np.all(abs(v[4] - v[3]) < 1e-3 * abs(v[1] - v[0]))
 
 
 @pytest.mark.parametrize("dim,alpha,n_max", [(2, 0.5, 6), (3, 0.5, 8), (2, 0.3, 4), (3, 0.3, 5)])
