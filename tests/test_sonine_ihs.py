@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from deltamix.sonine.galerkin import laguerre_norm
-from deltamix.sonine.ihs import cooling_matrix, elastic_units, first_sonine_bdks, hcs_transport_mono
-from deltamix.sonine.mono import _like_pair, shear_viscosity_mono, thermal_conductivity_mono
+from deltamix.sonine.ihs import collision_matrix_mono, cooling_matrix, hcs_cooling_rate, elastic_units, first_sonine_bdks, hcs_transport_mono
+from deltamix.sonine.mono import shear_viscosity_mono, thermal_conductivity_mono
 from deltamix.cooling import zeta0_mono
 
 ALPHAS = np.array([0.2, 0.35, 0.5, 0.65, 0.8, 0.9, 0.99])
@@ -136,12 +136,20 @@ def test_strong_inelasticity_the_maxwellian_reference_galerkin_loses_positivity(
     the cooling part like -zeta k (docs/sonine_galerkin.md Sec. 6b), so at strong inelasticity
     the kappa*, mu* sequences cannot converge (eta* still does at these orders)."""
     N = n_max
-    Lam, _ = _like_pair("vector", alpha, 0.0, dim, N)
+    Lam = collision_matrix_mono("vector", alpha, dim, N)
     M = Lam[0, 1:, 1:] + zeta0_mono(alpha, 0.0, dim) * np.array(cooling_matrix("A", N, dim, 1.0))
     G = np.array([laguerre_norm(k, dim / 2) / 2 for k in range(1, N + 1)])
     S = (M + M.T) / 2 / np.sqrt(np.outer(G, G))
     assert np.linalg.eigvalsh(S[:1, :1]).min() > 0
     assert np.linalg.eigvalsh(S).min() < 0
+
+
+def test_hcs_cooling_rate_is_eq_n2_at_zero_injection():
+    for dim in (2, 3):
+        np.testing.assert_allclose(hcs_cooling_rate(ALPHAS, dim), zeta0_mono(ALPHAS, 0.0, dim), rtol=1e-14)
+        ce, _ = elastic_units(dim)   # and BDKS's zeta* = (d+2)(1-alpha^2)/(4d) in nu0 = p/eta0 = nu ce
+        np.testing.assert_allclose(hcs_cooling_rate(ALPHAS, dim) / ce, (dim + 2) * (1 - ALPHAS**2) / (4 * dim),
+                                   rtol=1e-14)
 
 
 def test_bad_input_names_the_parameter():

@@ -4,7 +4,8 @@
 ``sonine_coefficients(mix, hss, ns, order)`` gives D*, D_p*, D_T*, D''*, L*, lambda*, eta* of the
 order-N Galerkin (``galerkin``) with exact collision matrix elements (``elements``, Gauss rules of
 ``rules``); ``order="converged"`` extrapolates in N (``extrapolate``). ``transport.coefficients(mix,
-sonine_order=N)`` is the entry point of the package; ``mono`` holds the one-species limit.
+sonine_order=N)`` is the entry point of the package; ``mono`` holds the one-species limit and ``ihs``
+the one-species inelastic hard spheres (Delta = 0) around the cooling state.
 """
 from __future__ import annotations
 

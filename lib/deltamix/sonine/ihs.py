@@ -11,7 +11,7 @@ first-order Chapman-Enskog equations of the one-species problem (Brey, Dufty, Ki
 
 (the zeta0/2 and zeta0 A come from d_t grad ln T = -grad zeta0 = -zeta0 (grad ln n + grad ln T/2)).
 With the trial functions of ``mono`` (f_M v L_k^(d/2)(v^2), k = 1..N; f_M (v v - v^2/d) L_k^(d/2+1)(v^2),
-k = 0..N) the collision matrix Lam is the Delta-model's at Delta* = 0 (``mono._like_pair``) and
+k = 0..N) the collision matrix Lam is the Delta-model's at Delta* = 0 (``collision_matrix_mono``) and
 -zeta0 T d_T projects, through x L_k^(a)'(x) = k L_k^(a) - (k+a) L_(k-1)^(a), onto a lower
 bidiagonal matrix (G_k = n_k/2 the per-component norms, n_k = binom(k+a, k)):
 
@@ -23,8 +23,8 @@ bidiagonal matrix (G_k = n_k/2 the per-component norms, n_k = binom(k+a, k)):
 
     kappa* = (d+2)/2 a_1,  mu* = (d+2)/2 b_1,  eta* = -e_0/2,
 
-zeta = zeta0* of ``cooling.zeta0_mono`` at Delta* = 0, sqrt2 cd (1 - alpha^2). Units are the
-library's (nu = n sigma^(d-1) sqrt(2T/m): eta = (p/nu) eta*, kappa = (p/(m nu)) kappa*,
+zeta = ``hcs_cooling_rate`` = sqrt2 cd (1 - alpha^2), Eq. (n2) (``cooling.zeta0_mono``) at Delta* = 0.
+Units are the library's (nu = n sigma^(d-1) sqrt(2T/m): eta = (p/nu) eta*, kappa = (p/(m nu)) kappa*,
 mu = (T^2/(m nu)) mu*); ``elastic_units`` converts to BDKS's eta/eta0, kappa/kappa0, n mu/(T kappa0).
 Order 1 (vector) and 0 (tensor) are BDKS's first Sonine forms with a2 = 0,
 
@@ -41,13 +41,30 @@ import math
 import mpmath
 import numpy as np
 
-from ..cooling import zeta0_mono
+from .. import _backend as B
 from .galerkin import laguerre_norm
-from .mono import _like_pair
+from .elements import pair_elements
 
-__all__ = ["cooling_matrix", "hcs_transport_mono", "elastic_units", "first_sonine_bdks"]
+__all__ = ["hcs_cooling_rate", "collision_matrix_mono", "cooling_matrix", "hcs_transport_mono", "elastic_units", "first_sonine_bdks"]
 
 _KINDS = ("A", "B", "C")
+
+
+def hcs_cooling_rate(alpha, dim):
+    """zeta0/nu = sqrt2 cd (1 - alpha^2) of the Maxwellian HCS: Eq. (n2) at Delta* = 0 (the same
+    formula as ``cooling.zeta0_mono``, which this layer may not import; the test checks they agree)."""
+    return B.sqrt(B.num(2, alpha)) * B.cd(dim, like=alpha) * (1 - alpha) * (1 + alpha)
+
+
+def collision_matrix_mono(kind, alpha, dim, N):
+    """Lam[..., k, l] = int psi_k L[f_M phi_l] (k, l = 0..N, per component) of one species at
+    Delta* = 0 ("vector" or "tensor"; ``elements.pair_elements`` of the like pair, own + cross, as
+    ``sonine.mono``): float arrays [m, N+1, N+1] over the flattened alpha, or [1, ...] of mpf."""
+    mp = isinstance(alpha, mpmath.mpf)
+    one = mpmath.mpf(1) if mp else 1.0
+    a = alpha if mp else np.ravel(np.asarray(alpha, dtype=float))
+    own, cross = pair_elements(kind, dim, N, one, one, one / 2, a, 0 * one, one, one, one)
+    return -(own + cross)
 
 
 def cooling_matrix(kind, N, dim, zeta=1):
@@ -91,10 +108,9 @@ def hcs_transport_mono(alpha, dim=3, N=1, N_stress=None):
     _check(alpha, dim, N_stress, 0)
     d = dim
     mp = isinstance(alpha, mpmath.mpf)
-    zero = mpmath.mpf(0) if mp else 0.0
-    zeta = zeta0_mono(alpha, zero, d)
-    LamV, _ = _like_pair("vector", alpha, zero, d, N)
-    LamT, _ = _like_pair("tensor", alpha, zero, d, N_stress)
+    zeta = hcs_cooling_rate(alpha, d)
+    LamV = collision_matrix_mono("vector", alpha, d, N)
+    LamT = collision_matrix_mono("tensor", alpha, d, N_stress)
     if mp:
         G = [laguerre_norm(k, mpmath.mpf(d) / 2) / 2 for k in range(1, N + 1)]
 
