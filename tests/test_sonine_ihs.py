@@ -9,9 +9,11 @@ import numpy as np
 import pytest
 
 from deltamix.sonine.galerkin import laguerre_norm
-from deltamix.sonine.ihs import collision_matrix_mono, cooling_matrix, hcs_cooling_rate, elastic_units, first_sonine_bdks, hcs_transport_mono
+from deltamix.sonine.ihs import collision_matrix_mono, cooling_matrix, hcs_cooling_rate, hcs_self_diffusion, elastic_units, first_sonine_bdks, hcs_transport_mono
 from deltamix.sonine.mono import shear_viscosity_mono, thermal_conductivity_mono
+from deltamix import Mixture
 from deltamix.cooling import zeta0_mono
+from deltamix.sonine.galerkin import vector_galerkin
 
 ALPHAS = np.array([0.2, 0.35, 0.5, 0.65, 0.8, 0.9, 0.99])
 
@@ -89,9 +91,9 @@ def test_cooling_matrix_is_the_projected_scaling_operator(dim):
     mpmath.mp.dps = 20
     try:
         N = 2
-        for kind, s in (("A", -1), ("B", 0), ("C", 1)):
+        for kind, s in (("A", -1), ("B", 0), ("C", 1), ("D", 0)):
             Z = cooling_matrix(kind, N, dim, mpmath.mpf(1))
-            ks = range(0, N + 1) if kind == "C" else range(1, N + 1)
+            ks = range(0, N + 1) if kind in ("C", "D") else range(1, N + 1)
             a = mpmath.mpf(dim) / 2 + (1 if kind == "C" else 0)
             for r, k in enumerate(ks):
                 for c, l in enumerate(ks):
@@ -152,10 +154,37 @@ def test_hcs_cooling_rate_is_eq_n2_at_zero_injection():
                                    rtol=1e-14)
 
 
+@pytest.mark.parametrize("dim", [2, 3])
+def test_self_diffusion_elastic_limit_is_the_equal_species_mixture_galerkin(dim):
+    """alpha = 1: the tracer Galerkin equals D* of the order-N vector Galerkin of two mechanically
+    equivalent species (x1 = 0.3, T1 = T2, no injection) at every order N = 0..3."""
+    mix = Mixture(1.0, 1.0, 0.3, 1.0, 1.0, 1.0, dim=dim)
+    for N in range(4):
+        ref = vector_galerkin(mix, 1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, N).D
+        assert float(hcs_self_diffusion(1.0, dim, N)) == pytest.approx(float(ref), rel=1e-13)
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_self_diffusion_first_sonine_is_one_over_nu_d_minus_half_zeta(dim):
+    """N = 0: D*(alpha)/D*(1) = nu_D*(1)/(nu_D*(alpha) - zeta*(alpha)/2), nu_D* = (d+2)(1+alpha)/(4d),
+    zeta* = (d+2)(1-alpha^2)/(4d) (BDKS units, a2 = 0); the ratio removes the units."""
+    nu = (dim + 2) * (1 + ALPHAS) / (4 * dim)
+    zeta = (dim + 2) * (1 - ALPHAS**2) / (4 * dim)
+    ref = (dim + 2) * 2 / (4 * dim) / (nu - zeta / 2)
+    np.testing.assert_allclose(hcs_self_diffusion(ALPHAS, dim, 0) / hcs_self_diffusion(1.0, dim, 0), ref,
+                               rtol=1e-12, atol=0)
+    mpmath.mp.dps = 25
+    try:
+        r = hcs_self_diffusion(mpmath.mpf("0.6"), dim, 2)
+        assert abs(float(hcs_self_diffusion(np.array(0.6), dim, 2)) / float(r) - 1) < 1e-12
+    finally:
+        mpmath.mp.dps = 15
+
+
 def test_bad_input_names_the_parameter():
     with pytest.raises(ValueError, match="alpha"):
         hcs_transport_mono(1.2, 3, 1)
     with pytest.raises(ValueError, match="sonine order"):
         hcs_transport_mono(0.5, 3, 0)
     with pytest.raises(ValueError, match="kind"):
-        cooling_matrix("D", 2, 3)
+        cooling_matrix("E", 2, 3)

@@ -8,6 +8,7 @@ first-order Chapman-Enskog equations of the one-species problem (Brey, Dufty, Ki
     (-zeta0 T d_T - zeta0/2 + L) A = A_src        (grad ln T; heat flux)
     (-zeta0 T d_T + L) B = zeta0 A                (grad ln n; B_src = 0 for a Maxwellian f^(0))
     (-zeta0 T d_T + L) C = C_src                  (grad u; stress)
+    (-zeta0 T d_T + L_D) D = D_src                (grad x1 of a mechanically equivalent tracer)
 
 (the zeta0/2 and zeta0 A come from d_t grad ln T = -grad zeta0 = -zeta0 (grad ln n + grad ln T/2)).
 With the trial functions of ``mono`` (f_M v L_k^(d/2)(v^2), k = 1..N; f_M (v v - v^2/d) L_k^(d/2+1)(v^2),
@@ -18,6 +19,7 @@ bidiagonal matrix (G_k = n_k/2 the per-component norms, n_k = binom(k+a, k)):
     heat flux, a = d/2:    Z^A[k,k] = -zeta (k+1) G_k,     Z^A[k,k-1] = zeta (k+a) G_(k-1)
                            Z^B[k,k] = -zeta (k+1/2) G_k,   Z^B[k,k-1] = zeta (k+a) G_(k-1)
     stress, a = d/2+1:     Z^C[k,k] = -zeta (k+1/2) G_k,   Z^C[k,k-1] = zeta (k+a) G_(k-1)
+    self-diffusion:        Z^B on k = 0..N (a = d/2)
 
     (Lam + Z^A) a = r,  r_k = delta_k1 (d+2)/4;   (Lam + Z^B) b = zeta G a;   (Lam + Z^C) e = -delta_k0
 
@@ -45,9 +47,9 @@ from .. import _backend as B
 from .galerkin import laguerre_norm
 from .elements import pair_elements
 
-__all__ = ["hcs_cooling_rate", "collision_matrix_mono", "cooling_matrix", "hcs_transport_mono", "elastic_units", "first_sonine_bdks"]
+__all__ = ["hcs_cooling_rate", "collision_matrix_mono", "cooling_matrix", "hcs_transport_mono", "hcs_self_diffusion", "elastic_units", "first_sonine_bdks"]
 
-_KINDS = ("A", "B", "C")
+_KINDS = ("A", "B", "C", "D")
 
 
 def hcs_cooling_rate(alpha, dim):
@@ -69,13 +71,14 @@ def collision_matrix_mono(kind, alpha, dim, N):
 
 def cooling_matrix(kind, N, dim, zeta=1):
     """The projected cooling operator Z (module doc) for ``kind`` "A" (heat flux, grad T), "B"
-    (heat flux, grad n; both on k = 1..N, a = d/2) or "C" (stress, k = 0..N, a = d/2+1), as a
+    (heat flux, grad n; both on k = 1..N, a = d/2), "C" (stress, k = 0..N, a = d/2+1) or "D"
+    (self-diffusion: "B" on k = 0..N), as a
     list of lists (rows: test k, columns: trial l), times ``zeta`` (float or mpf)."""
     if kind not in _KINDS:
-        raise ValueError(f"kind must be 'A', 'B' or 'C'; got {kind!r}")
+        raise ValueError(f"kind must be 'A', 'B', 'C' or 'D'; got {kind!r}")
     mp = isinstance(zeta, mpmath.mpf)
     a = (mpmath.mpf(dim) / 2 if mp else dim / 2) + (1 if kind == "C" else 0)
-    ks = list(range(0, N + 1)) if kind == "C" else list(range(1, N + 1))
+    ks = list(range(0, N + 1)) if kind in ("C", "D") else list(range(1, N + 1))
     half = mpmath.mpf(1) / 2 if mp else 0.5
     shift = half if kind != "A" else 1
     G = {k: laguerre_norm(k, a) * half for k in range(N + 1)}
@@ -141,6 +144,31 @@ def hcs_transport_mono(alpha, dim=3, N=1, N_stress=None):
     e = np.linalg.solve(LamT + Zmat("C", N_stress), rt[..., None])[..., 0]
     f = (d + 2) / 2
     return tuple(v.reshape(shape) for v in (-e[:, 0] / 2, f * a[:, 0], f * b[:, 0]))
+
+
+def hcs_self_diffusion(alpha, dim=3, N=0):
+    """D* of a mechanically equivalent tracer (self-diffusion) in the Maxwellian HCS at Sonine
+    order N >= 0 (docs/sonine_galerkin.md Sec. 6b): the tracer's operator L_D is the "own" part of
+    the like pair only (its partners are the whole gas, unperturbed), trial f_M v L_k^(d/2)(v^2),
+    k = 0..N, (L_D + Z) c = r, Z = ``cooling_matrix("D", ...)`` (= "B" on k = 0..N), r_k = -delta_k0/2,
+    D* = -c_0, in the units of the library's D* (the equal-species mixture's D* at alpha = 1).
+    First order: D* = 1/(nu_D* - zeta*/2) with BDKS's nu_D* = (d+2)(1+alpha)/(4d) (a2 = 0), i.e.
+    D*(alpha)/D*(1) = nu_D*(1)/(nu_D*(alpha) - zeta*(alpha)/2). Float arrays or mpf scalars."""
+    _check(alpha, dim, N, 0)
+    mp = isinstance(alpha, mpmath.mpf)
+    one = mpmath.mpf(1) if mp else 1.0
+    a = alpha if mp else np.ravel(np.asarray(alpha, dtype=float))
+    own, _ = pair_elements("vector", dim, N, one, one, one / 2, a, 0 * one, one, one, one)
+    zeta = hcs_cooling_rate(alpha, dim)
+    if mp:
+        M = mpmath.matrix((-own[0]).tolist()) + mpmath.matrix(cooling_matrix("D", N, dim, zeta))
+        return -mpmath.lu_solve(M, mpmath.matrix([-one / 2] + [0] * N))[0]
+    shape = np.shape(np.asarray(alpha, dtype=float))
+    z = np.ravel(np.broadcast_to(np.asarray(zeta, dtype=float), shape))
+    M = -own + z[:, None, None] * np.array(cooling_matrix("D", N, dim, 1.0))[None]
+    r = np.zeros((M.shape[0], N + 1))
+    r[:, 0] = -0.5
+    return (-np.linalg.solve(M, r[..., None])[..., 0, 0]).reshape(shape)
 
 
 def elastic_units(dim, like=None):
