@@ -108,18 +108,26 @@ def _claims(executed):
 
 @pytest.mark.slow
 def test_claims_are_asserted_for_d2_and_reported_for_d3(site):
-    seen = 0
+    """The paper's claims hold, asserted, in d = 2 and are reported in d = 3; an entry that
+    re-evaluates them with another theory (the converged Sonine figures: a `mode` saying so)
+    reports them in both dimensions, the same claims."""
+    seen = reevaluated = 0
     for name in d3_targets():
         v2 = _claims(site / "results" / "notebooks" / f"{name}.ipynb")
         v3 = _claims(site / "results" / "d3" / "notebooks" / f"{name}.ipynb")
         assert (v2 is None) == (v3 is None), name
         if v2 is None:
             continue
+        assert [c["claim"] for c in v3["claims"]] == [c["claim"] for c in v2["claims"]], name
+        if v2["mode"] and "re-evaluated" in v2["mode"]:
+            reevaluated += 1
+            assert not v2["enforced"] and not v3["enforced"] and v3["n"] == v2["n"] > 0, name
+            assert "re-evaluated" in (v3["mode"] or ""), (name, v3["mode"])
+            continue
         seen += 1
         assert v2["enforced"] and v2["n_hold"] == v2["n"] > 0, (name, v2)
         assert not v3["enforced"] and v3["n"] == v2["n"], (name, v3)
-        assert [c["claim"] for c in v3["claims"]] == [c["claim"] for c in v2["claims"]], name
-    assert seen >= 7
+    assert seen >= 7 and reevaluated >= 4, (seen, reevaluated)
 
 
 def _pages(root):

@@ -63,8 +63,9 @@ class Claims:
         return "\n".join(lines)
 
     def as_dict(self):
-        return {"context": self.context, "enforced": self.enforce, "n_hold": self.n_hold,
-                "n": len(self.claims), "claims": [asdict(c) for c in self.claims]}
+        return {"context": self.context, "enforced": self.enforce, "mode": self.mode,
+                "n_hold": self.n_hold, "n": len(self.claims),
+                "claims": [asdict(c) for c in self.claims]}
 
     def _repr_mimebundle_(self, include=None, exclude=None):
         return {"text/markdown": self.markdown(), MIME_TYPE: self.as_dict(),

@@ -183,6 +183,12 @@ def entry_extra_inputs(name):
     return files
 
 
+def entry_generated_inputs(name):
+    """The extra inputs of an entry that other entries of the workflow write (not sources)."""
+    declared = declared_outputs()
+    return [p for p in entry(name).get("extra_inputs", []) if p in declared]
+
+
 # ------------------------------------------------------------------ simulation campaigns
 DSMC_SET = config["dsmc_set"]
 if DSMC_SET not in ("ci", "reference"):
@@ -305,7 +311,7 @@ def papermill_args(name, d=dimension.PAPER_DIM):
 NOTEBOOK_COMMAND = (
     f"{shlex.quote(PYTHON)} {RUNNER} {{params.name}} --rule {{params.rule}}"
     f" --notebook {{input.notebook:q}} --config {shlex.quote(CONFIGFILE)}"
-    " --inputs {input:q} --outputs {params.outputs:q}"
+    " --inputs {input:q} --generated-inputs {params.generated:q} --outputs {params.outputs:q}"
     ' --figures-dir "$(dirname {output.provenance:q})"'  # figures/ or figures/d3/
     " --provenance {output.provenance:q} --executed {log.notebook:q}"
     " --executed-output {output.executed:q}"

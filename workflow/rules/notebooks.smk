@@ -24,6 +24,7 @@ for _d in DIMS:
                 name=_name,
                 rule=_rule,
                 outputs=entry_outputs(_name, _d)[:-1],
+                generated=entry_generated_inputs(_name),
                 papermill=papermill_args(_name, _d),
                 dim=_d,
                 summary=parameter_summary(_name, _d),

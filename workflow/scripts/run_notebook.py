@@ -208,6 +208,9 @@ def parse_args(argv=None):
     p.add_argument("--rule", required=True)
     p.add_argument("--config", required=True, help="the workflow's config file (hashed)")
     p.add_argument("--inputs", nargs="*", default=[], help="every rule input (hashed)")
+    p.add_argument("--generated-inputs", nargs="*", default=[],
+                   help="the inputs that are other entries' outputs of the workflow (hashed, "
+                        "but not sources: they do not make the provenance dirty)")
     p.add_argument("--outputs", nargs="+", required=True,
                    help="declared outputs below --figures-dir, provenance excluded")
     p.add_argument("--figures-dir", default="figures")
@@ -257,8 +260,9 @@ def main(argv=None):
     start_wall = _dt.datetime.now(_dt.timezone.utc)
     t0 = time.perf_counter()
     try:
-        git = git_state([*args.inputs, args.notebook, args.config, __file__,
-                         REPO / "Snakefile", REPO / "workflow"])
+        generated = set(args.generated_inputs)
+        git = git_state([*(i for i in args.inputs if i not in generated), args.notebook,
+                         args.config, __file__, REPO / "Snakefile", REPO / "workflow"])
         # hashed before the run: what was executed, even if a file changes meanwhile
         inputs = {_rel(i): sha256(i) for i in sorted(set(args.inputs) | {args.notebook})}
         config = {"path": _rel(args.config), "sha256": sha256(args.config)}
