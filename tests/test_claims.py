@@ -17,12 +17,15 @@ def test_reported_claims_record_which_hold_and_show_a_verdict_table():
     assert c.check("|B| grows", 0, "B(0.5) > B(0.4)") is False
     bundle = c._repr_mimebundle_()
     data = bundle[MIME_TYPE]
-    assert data == {"context": "Fig. 1, d = 3", "enforced": False, "n_hold": 1, "n": 2,
+    assert data == {"context": "Fig. 1, d = 3", "enforced": False, "mode": None, "n_hold": 1, "n": 2,
                     "claims": [{"claim": "B < 0", "holds": True, "detail": ""},
                                {"claim": "|B| grows", "holds": False, "detail": "B(0.5) > B(0.4)"}]}
     md = bundle["text/markdown"]
     assert "1 of 2 claims hold" in md and "evaluated, not asserted" in md
     assert "| \\|B\\| grows | **does not hold** | B(0.5) > B(0.4) |" in md
+    r = Claims(enforce=False, context="Fig. 2", mode="the paper's claims re-evaluated with X")
+    assert r.as_dict()["mode"] == "the paper's claims re-evaluated with X"
+    assert "re-evaluated with X" in r.markdown()
 
 
 def test_a_reported_verdict_can_say_why_it_is_not_asserted():
