@@ -688,7 +688,8 @@ def test_provenance_names_commit_rule_parameters_and_hashes(e2e):
         prov = json.loads((e2e.root / f"figures/{name}.provenance.json").read_text())
         assert prov["git"] == {"commit": head, "dirty": False, "tree_dirty": False}, name
         assert prov["rule"] == name and prov["notebook"] == CONFIG["figures"][name]["notebook"]
-        assert prov["parameters"] == ns["entry_params"](name)
+        # as JSON stores them (a by-dimension mapping has string keys there)
+        assert prov["parameters"] == json.loads(json.dumps(ns["entry_params"](name)))
         assert prov["config"]["sha256"] == sha256(e2e.root / "config/config.yaml")
         assert prov["inputs"][prov["notebook"]] == sha256(e2e.root / prov["notebook"])
         for rel, digest in prov["inputs"].items():
