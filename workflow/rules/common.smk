@@ -1,6 +1,7 @@
 # Helpers shared by the rules: which library files a notebook depends on, the entry's
 # parameters and resources, and the papermill command line.
 import ast
+import functools
 import json
 import shlex
 import sys
@@ -159,9 +160,10 @@ def entry_resources(name):
     return res
 
 
+@functools.cache
 def declared_outputs():
-    """Every output any entry declares, in every dimension."""
-    return {o for d in DIMS for n in entry_names(d) for o in entry_outputs(n, d)}
+    """Every output any entry declares, in every dimension (computed once per parse)."""
+    return frozenset(o for d in DIMS for n in entry_names(d) for o in entry_outputs(n, d))
 
 
 def entry_extra_inputs(name):
@@ -171,9 +173,9 @@ def entry_extra_inputs(name):
     that entry first (also from nothing, when the file does not exist yet). A pattern that
     matches no file is an error (the dependency would silently vanish)."""
     files = []
-    declared = declared_outputs()
+    generated = entry_generated_inputs(name)
     for pattern in entry(name).get("extra_inputs", []):
-        if pattern in declared:
+        if pattern in generated:
             files.append(pattern)
             continue
         found = sorted(str(p) for p in Path().glob(pattern) if p.is_file())
@@ -185,8 +187,7 @@ def entry_extra_inputs(name):
 
 def entry_generated_inputs(name):
     """The extra inputs of an entry that other entries of the workflow write (not sources)."""
-    declared = declared_outputs()
-    return [p for p in entry(name).get("extra_inputs", []) if p in declared]
+    return [p for p in entry(name).get("extra_inputs", []) if p in declared_outputs()]
 
 
 # ------------------------------------------------------------------ simulation campaigns
