@@ -28,7 +28,7 @@ import numpy as np
 
 from .. import sonine, stability
 from ..segregation import mixture_grid
-from ..steady_state import solve_hss
+from ..steady_state import HSS_KINDS, check_hss, solve_hss
 from ..transport import coefficients
 from .fits import weighted_power_fit
 
@@ -39,7 +39,6 @@ __all__ = ["N_MAX", "HSS_KINDS", "THEORIES", "MODE_QUANTITIES", "SEGREGATION_QUA
 
 #: the highest Sonine order shown (the converged value uses orders 5-8 anyway)
 N_MAX = 8
-HSS_KINDS = ("maxwellian", "sonine")
 #: theory columns: the paper's (a1)-(a6), (a5), then N = 1 .. N_MAX and the converged value
 THEORIES = ("paper",) + tuple(f"N={n}" for n in range(1, N_MAX + 1)) + ("converged",)
 MODE_QUANTITIES = ("eta*", "diffusion d2", "sound speed c*", "sound damping Gamma*", "heat mode B",
@@ -154,24 +153,16 @@ def theory_coefficients(mix, hss, sonine_path="quadrature"):
     ``sonine_order`` is "converged"; its extrapolation errors are in ``.converged_error``
     (attribute of the returned dict, keyed like ``sonine.SONINE_KEYS``). sonine_path:
     "quadrature" or "fast" (``transport.coefficients``)."""
-    _check_hss(hss)
+    check_hss(hss)
     out = {"paper": coefficients(mix, hss=hss)}
     for n in range(1, N_MAX + 1):
         out[f"N={n}"] = coefficients(mix, hss=hss, sonine_order=n, sonine_path=sonine_path)
     seq = [out[f"N={n}"] for n in sonine.CONVERGED_ORDERS]
-    vals, errs = {}, {}
-    for key in sonine.SONINE_KEYS:
-        vals[key], errs[key] = sonine.extrapolate(
-            *(np.asarray(getattr(s, key), dtype=float) for s in seq))
+    vals, errs = sonine.extrapolate_sequence(seq)
     out["converged"] = dataclasses.replace(seq[-1], sonine_order="converged", **vals)
     out = _Theories(out)
     out.converged_error = errs
     return out
-
-
-def _check_hss(hss):
-    if hss not in HSS_KINDS:
-        raise ValueError(f"hss must be one of {HSS_KINDS}; got {hss!r}")
 
 
 class _Theories(dict):
@@ -332,7 +323,7 @@ def goal_verdict(rows, hss="sonine", theory="converged", fwer=0.05):
     - for b: ``sign_resolved`` (|b_DSMC| > 3 SE), ``sign_agrees`` among them, ``within_10pct``;
       for eta*: ``within_1.5pct``.
     Returns {quantity: {...}} with the lists of failing points."""
-    _check_hss(hss)
+    check_hss(hss)
     if theory not in THEORIES:
         raise ValueError(f"theory must be one of {THEORIES}; got {theory!r}")
     main = [r for r in rows if r["hss"] == hss and r["group"] in ("modes", "segregation", "segregation strip")]

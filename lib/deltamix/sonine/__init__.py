@@ -16,7 +16,7 @@ import numpy as np
 from .galerkin import tensor_galerkin, vector_galerkin
 
 __all__ = ["SONINE_KEYS", "CONVERGED_ORDERS", "check_order", "SonineCoefficients", "sonine_coefficients",
-           "coefficient_sequence", "aitken", "extrapolate"]
+           "coefficient_sequence", "aitken", "extrapolate", "extrapolate_sequence"]
 
 #: the coefficients the Galerkin replaces (the rest of ``transport.Coefficients`` does not depend on N)
 SONINE_KEYS = ("D", "D_p", "D_T", "D_pp", "L", "lam", "eta")
@@ -81,6 +81,15 @@ def extrapolate(a, b, c, e):
     return v, np.maximum(err, np.abs(v - v0))
 
 
+def extrapolate_sequence(seq):
+    """({key: value}, {key: error}) of ``extrapolate`` on four ``SonineCoefficients`` at
+    successive orders (CONVERGED_ORDERS), for every key of SONINE_KEYS."""
+    vals, errs = {}, {}
+    for key in SONINE_KEYS:
+        vals[key], errs[key] = extrapolate(*(np.asarray(getattr(s, key), dtype=float) for s in seq))
+    return vals, errs
+
+
 def coefficient_sequence(mix, hss, ns, orders, path="quadrature"):
     """[SonineCoefficients at each N in ``orders``] (float path)."""
     return [_at_order(mix, hss, ns, int(N), path) for N in orders]
@@ -95,8 +104,5 @@ def sonine_coefficients(mix, hss, ns, order, path="quadrature"):
     order = check_order(order)
     if order != "converged":
         return _at_order(mix, hss, ns, order, path)
-    seq = coefficient_sequence(mix, hss, ns, CONVERGED_ORDERS, path)
-    vals, errs = {}, {}
-    for key in SONINE_KEYS:
-        vals[key], errs[key] = extrapolate(*(np.asarray(getattr(s, key), dtype=float) for s in seq))
+    vals, errs = extrapolate_sequence(coefficient_sequence(mix, hss, ns, CONVERGED_ORDERS, path))
     return SonineCoefficients(*(vals[k] for k in SONINE_KEYS), "converged", errs)
