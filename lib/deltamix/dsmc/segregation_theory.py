@@ -64,11 +64,11 @@ def theory_ratios_sonine_hss(mix, dps=30):
     Maxwellian cooling rates at that state; no a2 corrections of the first-order collision
     frequencies. mpmath at ``dps`` digits, returned as floats."""
     import mpmath
+    from ..steady_state import solve_hss
     from ..transport import coefficients
     with mpmath.workdps(dps):
         m = mix.to_mp() if not mix.is_mp else mix
-        c = coefficients(m, precision="mp", dps=dps, hss="sonine")
-        from ..steady_state import solve_hss
         s = solve_hss(m, precision="mp", dps=dps, hss="sonine")
+        c = coefficients(m, precision="mp", dps=dps, hss=s)   # at that state, not solved again
         return {"a": float(c.D_p / c.D), "b": float(c.D_T / c.D), "T1_over_T2": float(c.T1_over_T2),
                 "delta_star": float(c.Delta_star), "a2_1": float(s.a2_1), "a2_2": float(s.a2_2)}
