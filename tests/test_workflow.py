@@ -113,13 +113,7 @@ def test_a_dry_run_from_nothing_plans_every_entry_of_both_dimensions_and_the_sit
     seconds instead of the rebuild's minutes: an entry that reads another entry's output must
     name it so that Snakemake orders the two, and nothing may need a file that only an earlier
     build would have left behind."""
-    root = tmp_path / "repo"
-    declared = all_declared_outputs()
-    for f in _repository_files():
-        if f not in declared:
-            (root / f).parent.mkdir(parents=True, exist_ok=True)
-            shutil.copy2(REPO / f, root / f)
-    _git_snapshot(root)
+    root = _copy_without_outputs(tmp_path / "repo")
     res = run([*SNAKEMAKE, "-n", "--workflow-profile", "workflow/profiles/default", "all", "site"],
               cwd=root)
     assert res.returncode == 0, res.stdout[-3000:] + res.stderr[-3000:]
@@ -608,18 +602,24 @@ def _repository_files():
     return [f for f in res.stdout.split("\0") if f and (REPO / f).is_file()]
 
 
+def _copy_without_outputs(root):
+    """The repository's files copied to ``root`` without any declared output (the workflow
+    starts from nothing there), committed as one snapshot; returns ``root``."""
+    declared = all_declared_outputs()
+    for f in _repository_files():
+        if f in declared:
+            continue
+        (root / f).parent.mkdir(parents=True, exist_ok=True)
+        shutil.copy2(REPO / f, root / f)
+    _git_snapshot(root)
+    return root
+
+
 def _e2e(tmp_path_factory, name, env_extra=None, targets=()):
     """Copy the repository without any declared output, run the whole workflow there (2 cores;
     ``targets``, default the default target) with ``env_extra`` added to the environment, then
     a dry run of the same targets."""
-    root = tmp_path_factory.mktemp(name) / "repo"
-    declared = all_declared_outputs()
-    for f in _repository_files():
-        if f in declared:
-            continue  # start from nothing
-        (root / f).parent.mkdir(parents=True, exist_ok=True)
-        shutil.copy2(REPO / f, root / f)
-    _git_snapshot(root)
+    root = _copy_without_outputs(tmp_path_factory.mktemp(name) / "repo")
     profile = ["--workflow-profile", "workflow/profiles/default", "--cores", "2"]
     env = None
     if env_extra:
